@@ -1,0 +1,1 @@
+namespace mesowall::compare { void placeholder() {} }

@@ -1,0 +1,1 @@
+namespace mesowall::continuum { void placeholder() {} }

@@ -1,0 +1,58 @@
+#pragma once
+/// @file force_term.h
+/// @brief The interface every DPD effect implements (one header and source per term, terms/).
+
+#include <mesowall/dpd/particles.h>
+
+#include <Eigen/SparseCore>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace mesowall::dpd {
+
+/// Triplets of a sparse 3n x 3n matrix (row = 3 i + component).
+using Triplets = std::vector<Eigen::Triplet<double>>;
+
+/// One effect of the wall model: its energy, its force (= minus the gradient of the energy, for
+/// conservative terms) and the per-bond data it precomputed at construction. A term loops over its
+/// own index arrays only; a scene holds exactly the terms its case enables.
+class ForceTerm {
+ public:
+  virtual ~ForceTerm() = default;
+
+  /// Short identifier used in logs and error messages ("fibre_springs", "binding", ...).
+  virtual std::string name() const = 0;
+
+  /// Refreshes state-dependent coefficients (e.g. WLC kBT/p from the current thickness, eq. 2.9)
+  /// from the particles' current positions and thickness. They stay frozen until the next call,
+  /// so energy() and add_forces() are exactly consistent between calls.
+  virtual void update_coefficients(const Particles& particles) {}
+
+  /// Energy of the term at positions x (mJ = mN mm). For a follower load, the work potential
+  /// where one exists (documented per term).
+  virtual double energy(const Positions& x) const = 0;
+
+  /// Adds the term's forces at positions x to f (mN).
+  virtual void add_forces(const Positions& x, Positions& f) const = 0;
+
+  /// Upper bound of the largest stiffness (mN/mm) that any one particle feels from this term at
+  /// x; the integrators choose their step from the stiffest active term with it.
+  virtual double stiffness_bound(const Positions& x) const = 0;
+
+  /// True if add_hessian() is implemented.
+  virtual bool has_hessian() const { return false; }
+
+  /// Adds the second derivative of energy() (3n x 3n, symmetric) at x as triplets.
+  virtual void add_hessian(const Positions& x, Triplets& hessian) const {}
+
+  /// False for external loads (pressure, edge forces): their total force is not zero.
+  virtual bool is_internal() const { return true; }
+
+  /// Returns a message naming the offending element and particles if x is outside the term's
+  /// domain (e.g. a WLC spring at or beyond l_max, a non-finite exponential), else nothing.
+  virtual std::optional<std::string> check(const Positions& x) const { return std::nullopt; }
+};
+
+} // namespace mesowall::dpd

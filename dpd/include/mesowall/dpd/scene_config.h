@@ -1,0 +1,86 @@
+#pragma once
+/// @file scene_config.h
+/// @brief Plain parameters of a DPD scene: what compare::Case fills from a .prm file and what
+/// dpd::build_scene() turns into particles, topology and terms. Units of SPEC §1 (mm, kPa, mN).
+
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace mesowall::dpd {
+
+/// Elastin matrix (SPEC §3).
+struct MatrixConfig {
+  enum class Model { wlc_pow, neo_hookean };
+  Model model = Model::neo_hookean;
+  double mu0 = 7.64;        ///< shear modulus (kPa)
+  double k_a = -1.0;        ///< area-constraint coefficient (kPa); negative: default k_a = mu0
+  double l_max_ratio = 5.0; ///< l_max / l0 of the WLC springs
+  double pow_exponent = 2;  ///< m of eq. 2.8
+};
+
+/// One collagen family's HGO parameters (eq. 2.11).
+struct FibreLaw {
+  double k1 = 0.0; ///< kPa
+  double k2 = 0.0; ///< dimensionless
+};
+
+/// Collagen lattice (SPEC §3 "Fibre springs", "Meshes").
+struct FibreConfig {
+  enum class Layout { none, two_fibre, four_fibre };
+  Layout layout = Layout::two_fibre;
+  double alpha_deg = 30.0;  ///< from the tube axis / from the sheet's y axis
+  double l0 = 0.0;          ///< requested diamond side (mm); <= 0: from the matrix l0
+  FibreLaw diagonal;        ///< the ±α families
+  FibreLaw circumferential; ///< four-fibre only (x direction on a sheet)
+  FibreLaw axial;           ///< four-fibre only (y direction on a sheet)
+  double k_mf = -1.0;       ///< binding stiffness (mN/mm); negative: default 1e4 mu0 H
+};
+
+/// Geometry of the reference (stress-free) wall.
+struct GeometryConfig {
+  enum class Kind { tube, sheet };
+  Kind kind = Kind::tube;
+  double radius = 4.745;   ///< tube: mid-surface radius R (mm)
+  double length = 10.0;    ///< tube: axial length (mm); sheet: length along y (mm)
+  double width = 10.0;     ///< sheet: width along x (mm)
+  double thickness = 0.43; ///< H (mm)
+  double l0 = 1.485;       ///< requested matrix edge length (mm)
+  int refinement = 0;      ///< each level halves l0 (about 4x the particles)
+};
+
+/// One quasi-static load step. NaN means "not imposed".
+struct LoadStep {
+  double pressure_kPa = 0.0;   ///< luminal pressure (tube)
+  double edge_force_mN = 0.0;  ///< equal total force on each sheet edge (sheet)
+  double axial_force_mN = 0.0; ///< total axial force applied on the tube end ring (open tube)
+  double axial_stretch = std::numeric_limits<double>::quiet_NaN(); ///< prescribed λz (tube)
+};
+
+/// How equilibrium (or dynamics) is computed.
+struct SolverConfig {
+  enum class Method { newton, fire, verlet };
+  Method method = Method::newton;
+  double force_tolerance = 1e-8; ///< relative force residual: max |f_i| / max |applied f_i|
+  int max_iterations = 20000;    ///< per load step
+  double dissipation_gamma = 0.0; ///< DPD dissipative coefficient (mN s/mm); 0: off
+  double temperature_kBT = 0.0;   ///< DPD random-force energy (mJ); 0: off
+  double time_step = 0.0;         ///< s; <= 0: chosen from the stiffest active term
+  std::uint64_t seed = 1;         ///< random streams
+  int n_threads = 1;
+  bool verbose = false;           ///< progress lines on stderr
+};
+
+/// Everything needed to build and run one DPD scene.
+struct SceneConfig {
+  std::string name;
+  GeometryConfig geometry;
+  MatrixConfig matrix;
+  FibreConfig fibres;
+  SolverConfig solver;
+  std::vector<LoadStep> load_path; ///< equilibrium is computed at each step in order
+};
+
+} // namespace mesowall::dpd

@@ -1,0 +1,14 @@
+# One executable per test file: tests/compare/test_*.cc. Files named test_long_*.cc get the label "long".
+file(GLOB MESOWALL_TESTS_compare CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cc)
+foreach(src ${MESOWALL_TESTS_compare})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(compare-${name} ${src})
+  target_link_libraries(compare-${name} PRIVATE mesowall_compare GTest::gtest_main)
+  set(labels compare)
+  if(name MATCHES "^test_long_")
+    list(APPEND labels long)
+  endif()
+  gtest_discover_tests(compare-${name} PROPERTIES LABELS "${labels}" DISCOVERY_TIMEOUT 120
+                       WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  mesowall_use_dealii(compare-${name})
+endforeach()

@@ -1,0 +1,17 @@
+# One executable per test file: tests/continuum/test_*.cc. Files named test_long_*.cc get the label "long".
+file(GLOB MESOWALL_TESTS_continuum CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cc)
+foreach(src ${MESOWALL_TESTS_continuum})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(continuum-${name} ${src})
+  target_link_libraries(continuum-${name} PRIVATE mesowall_continuum GTest::gtest_main)
+  set(labels continuum)
+  if(name MATCHES "^test_long_")
+    list(APPEND labels long)
+  endif()
+  gtest_discover_tests(continuum-${name} PROPERTIES LABELS "${labels}" DISCOVERY_TIMEOUT 120
+                       WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  if(TARGET mesowall_fe)
+    target_link_libraries(continuum-${name} PRIVATE mesowall_fe)
+    mesowall_use_dealii(continuum-${name})
+  endif()
+endforeach()
