@@ -5,18 +5,15 @@
 
 namespace mesowall::dpd {
 
-int WallMesh::n_matrix_particles() const
-{
+int WallMesh::n_matrix_particles() const {
   return static_cast<int>(std::count(kind.begin(), kind.end(), ParticleKind::matrix));
 }
 
-int WallMesh::n_fibre_particles() const
-{
+int WallMesh::n_fibre_particles() const {
   return static_cast<int>(std::count(kind.begin(), kind.end(), ParticleKind::fibre));
 }
 
-std::string WallMesh::summary() const
-{
+std::string WallMesh::summary() const {
   std::size_t n_fibre_bonds = 0;
   for (const auto& family : topology.fibre_families)
     n_fibre_bonds += family.bonds.size();

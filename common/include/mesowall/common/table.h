@@ -19,8 +19,7 @@ struct Table {
   std::vector<std::vector<double>> rows;
 
   /// Appends a row; throws if its length differs from the number of columns.
-  void add_row(std::vector<double> row)
-  {
+  void add_row(std::vector<double> row) {
     if (row.size() != columns.size())
       throw std::invalid_argument("Table::add_row: row of " + std::to_string(row.size()) +
                                   " values for " + std::to_string(columns.size()) + " columns");
@@ -28,8 +27,7 @@ struct Table {
   }
 
   /// Index of a column; -1 if absent.
-  int find(const std::string& name) const
-  {
+  int find(const std::string& name) const {
     for (std::size_t i = 0; i < columns.size(); ++i)
       if (columns[i] == name)
         return static_cast<int>(i);
@@ -37,8 +35,7 @@ struct Table {
   }
 
   /// The values of one column; throws if it does not exist.
-  std::vector<double> column(const std::string& name) const
-  {
+  std::vector<double> column(const std::string& name) const {
     const int c = find(name);
     if (c < 0)
       throw std::out_of_range("Table: no column '" + name + "'");
@@ -50,8 +47,7 @@ struct Table {
   }
 
   /// Writes CSV atomically (to path + ".tmp", then renamed), so no half-written file remains.
-  void write_csv(const std::string& path) const
-  {
+  void write_csv(const std::string& path) const {
     const std::string tmp = path + ".tmp";
     {
       std::ofstream out(tmp);

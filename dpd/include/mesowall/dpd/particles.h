@@ -30,8 +30,7 @@ struct Particles {
   Eigen::Index size() const { return x.cols(); }
 
   /// Resizes every array to n particles (new entries zero, kind matrix, layer 0).
-  void resize(Eigen::Index n)
-  {
+  void resize(Eigen::Index n) {
     x.setZero(3, n);
     v.setZero(3, n);
     f.setZero(3, n);

@@ -63,14 +63,14 @@ struct LoadStep {
 struct SolverConfig {
   enum class Method { newton, fire, verlet };
   Method method = Method::newton;
-  double force_tolerance = 1e-8; ///< relative force residual: max |f_i| / max |applied f_i|
-  int max_iterations = 20000;    ///< per load step
+  double force_tolerance = 1e-8;  ///< relative force residual: max |f_i| / max |applied f_i|
+  int max_iterations = 20000;     ///< per load step
   double dissipation_gamma = 0.0; ///< DPD dissipative coefficient (mN s/mm); 0: off
   double temperature_kBT = 0.0;   ///< DPD random-force energy (mJ); 0: off
   double time_step = 0.0;         ///< s; <= 0: chosen from the stiffest active term
   std::uint64_t seed = 1;         ///< random streams
   int n_threads = 1;
-  bool verbose = false;           ///< progress lines on stderr
+  bool verbose = false; ///< progress lines on stderr
 };
 
 /// Everything needed to build and run one DPD scene.

@@ -20,9 +20,9 @@ using Triangle = std::array<int, 3>;
 /// One collagen fibre family: its bonds and, per bond, d_f0 = lattice area per bond / rest length
 /// (mm), e.g. l0 sin 2α for a diamond family of side l0 (eq. A10, SPEC §3 "Fibre springs").
 struct FibreFamily {
-  std::string name;           ///< "diagonal_plus", "diagonal_minus", "circumferential", "axial", ...
-  std::vector<Bond> bonds;    ///< particle pairs
-  std::vector<double> d_f0;   ///< per bond, mm
+  std::string name;         ///< "diagonal_plus", "diagonal_minus", "circumferential", "axial", ...
+  std::vector<Bond> bonds;  ///< particle pairs
+  std::vector<double> d_f0; ///< per bond, mm
 };
 
 /// Ties fibre particle `particle` to the point with barycentric coordinates `bary` of matrix

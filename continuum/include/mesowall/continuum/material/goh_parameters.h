@@ -21,10 +21,10 @@ struct FibreFamilyParameters {
 
 /// GOH material: neo-Hookean matrix plus fibre families, with a volumetric penalty for the FE.
 struct GohParameters {
-  double mu = 7.64;                             ///< kPa
-  std::vector<FibreFamilyParameters> families;  ///< any number
-  bool tension_only = true;                     ///< fibres carry no compression
-  double bulk_modulus = 0.0;                    ///< K of U(J) = K/4 (J² − 1 − 2 ln J) (FE only)
+  double mu = 7.64;                            ///< kPa
+  std::vector<FibreFamilyParameters> families; ///< any number
+  bool tension_only = true;                    ///< fibres carry no compression
+  double bulk_modulus = 0.0;                   ///< K of U(J) = K/4 (J² − 1 − 2 ln J) (FE only)
 
   /// Two symmetric families at ±alpha (radians) from the tube axis: a0 = (0, ±sin α, cos α).
   static GohParameters two_fibre_tube(double mu, double k1, double k2, double alpha);
