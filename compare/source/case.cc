@@ -1,0 +1,163 @@
+/// @file case.cc
+/// @brief compare::Case mappings to the DPD scene and the continuum parameters.
+
+#include "mesowall/compare/case.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace mesowall::compare {
+
+std::string to_string(Model m) {
+  switch (m) {
+  case Model::dpd:
+    return "dpd";
+  case Model::membrane:
+    return "membrane";
+  case Model::thickwall:
+    return "thickwall";
+  case Model::fe:
+    return "fe";
+  case Model::cauchy_born:
+    return "cauchy_born";
+  }
+  return "?";
+}
+
+Model model_from_string(const std::string& name) {
+  for (Model m : {Model::dpd, Model::membrane, Model::thickwall, Model::fe, Model::cauchy_born})
+    if (to_string(m) == name)
+      return m;
+  throw std::invalid_argument("unknown model '" + name +
+                              "' (expected dpd, membrane, thickwall, fe or cauchy_born)");
+}
+
+std::string Case::load_column() const {
+  if (loading.protocol == Protocol::pressure)
+    return loading.pressure_in_mmHg ? "P_mmHg" : "P_kPa";
+  return "F_mN";
+}
+
+std::vector<double> Case::loads() const {
+  std::vector<double> out;
+  const int n = std::max(loading.n_steps, 1);
+  for (int i = 0; i <= n; ++i)
+    out.push_back(loading.max_load * static_cast<double>(i) / n);
+  return out;
+}
+
+double Case::load_in_output_unit(double load) const {
+  if (loading.protocol == Protocol::pressure && loading.pressure_in_mmHg)
+    return load / mmHg_in_kPa;
+  return load;
+}
+
+int Case::n_preload_steps() const {
+  if (!is_tube())
+    return 0;
+  if (loading.protocol == Protocol::pressure && loading.axial_stretch > 0.0)
+    return std::max(loading.n_preload_steps, 0);
+  if (loading.protocol == Protocol::axial_force && loading.fixed_pressure_kPa != 0.0)
+    return std::max(loading.n_preload_steps, 0);
+  return 0;
+}
+
+dpd::SceneConfig Case::to_scene_config() const {
+  dpd::SceneConfig s;
+  s.name = name;
+  s.geometry.kind = geometry.kind;
+  s.geometry.radius = geometry.radius;
+  s.geometry.length = geometry.length;
+  s.geometry.width = geometry.width;
+  s.geometry.thickness = geometry.thickness;
+  s.geometry.l0 = dpd.l0;
+  s.geometry.refinement = dpd.refinement;
+
+  s.matrix.model = dpd.matrix_model;
+  s.matrix.mu0 = material.mu0;
+  s.matrix.k_a = dpd.k_a;
+  s.matrix.l_max_ratio = dpd.l_max_ratio;
+  s.matrix.pow_exponent = dpd.pow_exponent;
+
+  s.fibres.layout = material.layout;
+  s.fibres.alpha_deg = material.alpha_deg;
+  s.fibres.l0 = dpd.fibre_l0;
+  s.fibres.diagonal = material.diagonal;
+  s.fibres.circumferential = material.circumferential;
+  s.fibres.axial = material.axial;
+  s.fibres.k_mf = dpd.k_mf;
+
+  s.solver.method = dpd.method;
+  s.solver.force_tolerance = dpd.force_tolerance;
+  s.solver.max_iterations = dpd.max_iterations;
+  s.solver.n_threads = dpd.n_threads;
+
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const int np = n_preload_steps();
+  const double lz = loading.axial_stretch > 0.0 ? loading.axial_stretch : nan;
+  for (int k = 1; k <= np; ++k) {
+    dpd::LoadStep step;
+    const double t = static_cast<double>(k) / np;
+    if (loading.protocol == Protocol::pressure) {
+      step.axial_stretch = 1.0 + (lz - 1.0) * t;
+    } else {
+      step.pressure_kPa = loading.fixed_pressure_kPa * t;
+      step.axial_stretch = lz;
+    }
+    s.load_path.push_back(step);
+  }
+  for (double load : loads()) {
+    dpd::LoadStep step;
+    switch (loading.protocol) {
+    case Protocol::pressure:
+      step.pressure_kPa = load;
+      step.axial_stretch = lz;
+      break;
+    case Protocol::axial_force:
+      step.pressure_kPa = loading.fixed_pressure_kPa;
+      step.axial_force_mN = load;
+      break;
+    case Protocol::edge_force:
+      step.edge_force_mN = load;
+      break;
+    }
+    s.load_path.push_back(step);
+  }
+  return s;
+}
+
+continuum::GohParameters Case::goh_parameters() const {
+  const double a = material.alpha_deg * M_PI / 180.0;
+  const bool tube = is_tube();
+  continuum::GohParameters g;
+  g.mu = material.mu0;
+  g.tension_only = true;
+  g.bulk_modulus = continuum.fe_bulk_ratio * material.mu0;
+  auto add = [&](const Eigen::Vector3d& dir, const dpd::FibreLaw& law) {
+    continuum::FibreFamilyParameters f;
+    f.a0 = dir.normalized();
+    f.k1 = law.k1;
+    f.k2 = law.k2;
+    f.kappa = material.kappa;
+    g.families.push_back(f);
+  };
+  if (material.layout == dpd::FibreConfig::Layout::none)
+    return g;
+  // Tube basis (e_r, e_θ, e_z), α from e_z; sheet (x, y, z), α from y.
+  if (tube) {
+    add(Eigen::Vector3d(0.0, std::sin(a), std::cos(a)), material.diagonal);
+    add(Eigen::Vector3d(0.0, -std::sin(a), std::cos(a)), material.diagonal);
+  } else {
+    add(Eigen::Vector3d(std::sin(a), std::cos(a), 0.0), material.diagonal);
+    add(Eigen::Vector3d(-std::sin(a), std::cos(a), 0.0), material.diagonal);
+  }
+  if (material.layout == dpd::FibreConfig::Layout::four_fibre) {
+    add(tube ? Eigen::Vector3d(0, 1, 0) : Eigen::Vector3d(1, 0, 0), material.circumferential);
+    add(tube ? Eigen::Vector3d(0, 0, 1) : Eigen::Vector3d(0, 1, 0), material.axial);
+  }
+  return g;
+}
+
+} // namespace mesowall::compare
