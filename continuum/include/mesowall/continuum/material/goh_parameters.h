@@ -30,6 +30,14 @@ struct GohParameters {
   static GohParameters two_fibre_tube(double mu, double k1, double k2, double alpha);
   /// Two families at ±alpha from the sheet's y axis: a0 = (±sin α, cos α, 0).
   static GohParameters two_fibre_sheet(double mu, double k1, double k2, double alpha);
+  /// Four families of a tube, in this order: +alpha, −alpha (diagonal, radians from the axis),
+  /// circumferential (0, 1, 0), axial (0, 0, 1); each pair (k1, k2) is that family's law.
+  static GohParameters four_fibre_tube(double mu, double k1_diagonal, double k2_diagonal,
+                                       double k1_circumferential, double k2_circumferential,
+                                       double k1_axial, double k2_axial, double alpha);
+  /// The four-fibre murine CCA of paper table 3: μ = 21.22 kPa, diagonal k1 = 0.04, k2 = 1.16;
+  /// circumferential 7.025 / 0.09; axial 9.25 / 0.07; diagonal angle alpha (default 30°).
+  static GohParameters four_fibre_tube_table3(double alpha = 30.0 * 3.14159265358979323846 / 180.0);
 };
 
 } // namespace mesowall::continuum

@@ -1,1 +1,0 @@
-namespace mesowall::continuum { void placeholder() {} }
