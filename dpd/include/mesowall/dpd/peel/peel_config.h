@@ -1,0 +1,66 @@
+#pragma once
+/// @file peel_config.h
+/// @brief Plain parameters of the two-layer peel (delamination) test, SPEC §3 "Delamination",
+/// paper §2.4.2, §3.3, table 4, figures 6-8. Filled by compare::Case from `subsection Peel` of a
+/// .prm file and consumed by dpd::run_peel(). Units of SPEC §1 (mm, kPa, mN, s).
+///
+/// Geometry (see docs/delamination.md for the drawing): each layer is a width x length sheet in
+/// the x-y plane (x across the width, y along the strip = the pulling direction of the arms in the
+/// reference state). Layer 0 lies at z = 0, layer 1 at z = thickness / 2 (mid-surfaces H/2 apart,
+/// each layer H/2 thick). Matching matrix particles are joined by harmonic bonds of rest length
+/// H/2, except in the pre-crack (reference y < y_min + precrack_length), where no bond exists.
+/// The y_min edge of each layer (its matrix and fibre particles) is a rigid grip: layer 1's grip
+/// moves at +pull_velocity e_z, layer 0's at -pull_velocity e_z (a T-peel). The rest is free.
+
+#include <mesowall/dpd/scene_config.h>
+
+#include <cstdint>
+#include <vector>
+
+namespace mesowall::dpd {
+
+/// Everything that defines one peel test and its ensemble of seeds.
+struct PeelConfig {
+  std::string name = "peel";
+
+  // ---- layers (each one a full matrix + fibre wall of thickness H/2) ----
+  double width = 10.0;     ///< x extent (mm)
+  double length = 10.0;    ///< y extent (mm), the pulling direction of the arms
+  double thickness = 0.5;  ///< H of the two-layer wall (mm); each layer H/2, mid-surfaces H/2 apart
+  double l0 = 0.206;       ///< requested matrix edge length (mm), table 2 resolution
+  int refinement = 0;      ///< each level halves l0
+  MatrixConfig matrix;     ///< table 4: mu0 = 7.64 kPa (model as in the other cases)
+  FibreConfig fibres;      ///< table 4: k1 = 996.6 kPa, k2 = 524.6, k_mf = 0.1 mN/mm; alpha from y
+
+  // ---- inter-layer bonds (table 4) ----
+  double k_mm_mean = 0.005;    ///< bond stiffness mean (mN/mm = N/m)
+  double k_mm_sd = 0.0005;     ///< bond stiffness standard deviation (mN/mm)
+  double l_crit_mean = 0.01;   ///< critical extension mean (mm)
+  double l_crit_sd = 0.0025;   ///< critical extension standard deviation (mm)
+  /// How draws <= 0 of the normal distributions are handled: `resample` redraws (a normal
+  /// truncated at zero), `clamp` replaces them by clamp_fraction * mean.
+  enum class Truncation { resample, clamp };
+  Truncation truncation = Truncation::resample;
+  double clamp_fraction = 1e-3;  ///< used by Truncation::clamp
+  double precrack_length = 0.75; ///< unbonded length at the pulled edge (mm): the initial gap
+
+  // ---- drive and dynamics ----
+  double pull_velocity = 1.0;    ///< speed of each grip (mm/s), opposite directions along z
+  double end_displacement = 0.0; ///< travel of each grip (mm); <= 0: until fully released
+  /// Extra grip travel after the last bond broke (mm), so that the released layer is followed.
+  double release_travel = 0.2;
+  long max_steps = 2000000;      ///< hard limit on time steps
+  double time_step = 0.0;        ///< s; <= 0: time_step_safety * min over terms of sqrt(m / k)
+  double time_step_safety = 0.3; ///< fraction of the stability bound used when time_step <= 0
+  double particle_mass = 1e-6;   ///< algorithmic mass per particle (mN s^2 / mm = kg)
+  double dissipation_gamma = -1; ///< DPD gamma on bonded pairs (mN s/mm); < 0: critical default
+  double temperature_kBT = 0.0;  ///< DPD random-force energy (mJ); 0: no random force
+  std::vector<std::uint64_t> seeds = {1}; ///< one run per seed (bond draws and noise)
+  int n_threads = 1;             ///< seeds run in parallel on this many threads
+
+  // ---- output ----
+  int n_output_rows = 400;       ///< rows of peel.csv (sampled evenly in grip travel)
+  int n_snapshots = 0;           ///< particle snapshots per run (VTU / positions CSV); 0: none
+};
+
+} // namespace mesowall::dpd
