@@ -240,16 +240,19 @@ double GohMaterial::energy_principal(const Vector3d& lambda) const {
 
 Vector3d GohMaterial::stress_hat(const Vector3d& lambda) const {
   // σ̂_k = 2 λ_k² [μ/2 + Σ_i Ψ_fi'(E_i) (κ_i + (1 − 3κ_i) a_ik²)]
-  const std::vector<double> E = fibre_strains_principal(lambda);
+  const Vector3d l2 = lambda.cwiseProduct(lambda);
+  const double I1 = l2.sum();
   Vector3d w = Vector3d::Constant(0.5 * parameters_.mu);
   for (int i = 0; i < n_families(); ++i) {
     const auto& f = parameters_.families[static_cast<std::size_t>(i)];
-    const double d1 = fibre_d1(i, E[static_cast<std::size_t>(i)]);
+    const Vector3d a2 = f.a0.cwiseProduct(f.a0);
+    const double E = f.kappa * (I1 - 3.0) + (1.0 - 3.0 * f.kappa) * (a2.dot(l2) - 1.0);
+    const double d1 = fibre_d1(i, E);
     if (d1 == 0.0)
       continue;
-    w += d1 * (Vector3d::Constant(f.kappa) + (1.0 - 3.0 * f.kappa) * f.a0.cwiseProduct(f.a0));
+    w += d1 * (Vector3d::Constant(f.kappa) + (1.0 - 3.0 * f.kappa) * a2);
   }
-  return 2.0 * lambda.cwiseProduct(lambda).cwiseProduct(w);
+  return 2.0 * l2.cwiseProduct(w);
 }
 
 } // namespace mesowall::continuum
