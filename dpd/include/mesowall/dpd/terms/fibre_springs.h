@@ -1,0 +1,72 @@
+#pragma once
+/// @file fibre_springs.h
+/// @brief Collagen fibre springs, eq. 2.11 / A9 (SPEC §3 "Fibre springs"), tension only.
+
+#include <mesowall/dpd/force_term.h>
+#include <mesowall/dpd/scene_config.h>
+#include <mesowall/dpd/wall_mesh.h>
+
+#include <array>
+#include <vector>
+
+namespace mesowall::dpd {
+
+/// HGO fibre bonds of every family of topology.fibre_families (laws[i] for family i). Per bond
+/// \f$ V_0 = d_{f0} l_0 h_0 \f$ (h0 the mean of the end particles' reference thickness) and
+/// \f[ U = V_0 \frac{k_1}{2k_2}\big[e^{k_2 E^2} - 1\big],\quad E = \lambda^2 - 1,\quad
+///     \lambda = l/l_0 \quad (U = 0 \text{ for } \lambda < 1). \f]
+/// Then \f$ -\partial U/\partial l = -2k_1 V_0 E\lambda e^{k_2E^2}/l_0 \f$, whose magnitude
+/// \f$ 2k_1 V_0 \lambda^2 E e^{k_2E^2}/l = 2 k_1 (d_f
+/// h)\lambda^2(\lambda^2-1)e^{k_2(\lambda^2-1)^2} \f$ with \f$ d_f h = d_{f0} l_0 h_0 / l \f$ (eq.
+/// A9) is exactly eq. 2.11 (attractive). The force is continuous at lambda = 1 (zero on both
+/// sides); its derivative jumps.
+///
+/// Guard: with \f$ s = k_2E^2 \f$, for \f$ s > s_c \f$ (exponent_cap(), 600) \f$ e^s \f$ is
+/// replaced by its second-order Taylor continuation \f$ e^{s_c}(1 + d + d^2/2) \f$, \f$ d = s -
+/// s_c \f$: energy, force and Hessian stay finite and C1/C2-continuous (no inf/NaN even at fibre
+/// stretch 1.5 with k2 = 524.6, s = 820), and check() reports every bond beyond the cap so a
+/// solver can back off. k2 = 0 gives the limit \f$ V_0 k_1 E^2/2 \f$.
+class FibreSprings : public ForceTerm {
+ public:
+  /// Exponent k2 E^2 above which e^s is continued polynomially (e^600 ~ 3.8e260).
+  static constexpr double exponent_cap() { return 600.0; }
+
+  /// Builds one spring per fibre bond; throws if laws.size() != number of families or d_f0 has
+  /// the wrong size.
+  FibreSprings(const WallMesh& mesh, std::vector<FibreLaw> laws);
+
+  std::string name() const override { return "fibre_springs"; }
+  double energy(const Positions& x) const override;
+  void add_forces(const Positions& x, Positions& f) const override;
+  double stiffness_bound(const Positions& x) const override;
+  bool has_hessian() const override { return true; }
+  void add_hessian(const Positions& x, Triplets& hessian) const override;
+  bool has_virial() const override { return true; }
+  void add_virial(const Positions& x, const Eigen::VectorXd& weight,
+                  Eigen::Matrix3d& virial) const override;
+  std::optional<std::string> check(const Positions& x) const override;
+
+  /// Number of bonds (all families, in family order).
+  std::size_t n_bonds() const { return bonds_.size(); }
+  /// Particle pair of bond b.
+  const std::array<int, 2>& bond(std::size_t b) const { return bonds_[b]; }
+  /// Family index of bond b.
+  int family(std::size_t b) const { return family_[b]; }
+  /// Rest length of bond b (mm).
+  double rest_length(std::size_t b) const { return l0_[b]; }
+  /// Stretch l/l0 of bond b at x.
+  double stretch(const Positions& x, std::size_t b) const;
+  /// Tension dU/dl of bond b at x (mN, >= 0; 0 if slack), the magnitude of eq. 2.11.
+  double tension(const Positions& x, std::size_t b) const;
+
+  /// Energy phi, dphi/dl and d2phi/dl2 of one bond at length l (for tests and output).
+  void bond_law(std::size_t b, double l, double& phi, double& d1, double& d2) const;
+
+ private:
+  std::vector<std::array<int, 2>> bonds_;
+  std::vector<int> family_;
+  std::vector<double> l0_, inv_l0_, v0k1_, k2_; ///< per bond: l0, 1/l0, V0 k1, k2
+  mutable std::vector<double> scratch_;
+};
+
+} // namespace mesowall::dpd

@@ -1,0 +1,100 @@
+#include <mesowall/dpd/terms/fibre_matrix_binding.h>
+#include <mesowall/dpd/terms/term_geometry.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace mesowall::dpd {
+
+using Eigen::Vector3d;
+
+FibreMatrixBinding::FibreMatrixBinding(const WallMesh& mesh, double k_mf)
+    : k_(k_mf) {
+  const auto& tris = mesh.topology.triangles;
+  const Eigen::Index n = mesh.X0.cols();
+  std::vector<double> diag(static_cast<std::size_t>(n), 0.0);
+  for (std::size_t b = 0; b < mesh.topology.bindings.size(); ++b) {
+    const auto& bd = mesh.topology.bindings[b];
+    if (bd.particle < 0 || bd.particle >= n || bd.triangle < 0 ||
+        bd.triangle >= static_cast<int>(tris.size()))
+      throw std::runtime_error("FibreMatrixBinding: binding " + std::to_string(b) +
+                               " has an invalid particle or triangle index");
+    const auto& t = tris[static_cast<std::size_t>(bd.triangle)];
+    p_.push_back({bd.particle, t[0], t[1], t[2]});
+    w_.push_back({1.0, -bd.bary[0], -bd.bary[1], -bd.bary[2]});
+    for (int k = 0; k < 4; ++k)
+      diag[static_cast<std::size_t>(p_.back()[k])] += k_mf * w_.back()[k] * w_.back()[k];
+  }
+  // Hessian is constant: the bound (sum of diagonal blocks k w_k^2) is precomputed.
+  if (!diag.empty())
+    bound_ = *std::max_element(diag.begin(), diag.end());
+}
+
+double FibreMatrixBinding::energy(const Positions& x) const {
+  double e = 0.0;
+  for (std::size_t b = 0; b < p_.size(); ++b) {
+    const auto& p = p_[b];
+    const auto& w = w_[b];
+    const Vector3d d =
+        w[0] * x.col(p[0]) + w[1] * x.col(p[1]) + w[2] * x.col(p[2]) + w[3] * x.col(p[3]);
+    e += 0.5 * k_ * d.squaredNorm();
+  }
+  return e;
+}
+
+void FibreMatrixBinding::add_forces(const Positions& x, Positions& f) const {
+  for (std::size_t b = 0; b < p_.size(); ++b) {
+    const auto& p = p_[b];
+    const auto& w = w_[b];
+    const Vector3d kd =
+        k_ * (w[0] * x.col(p[0]) + w[1] * x.col(p[1]) + w[2] * x.col(p[2]) + w[3] * x.col(p[3]));
+    for (int k = 0; k < 4; ++k)
+      f.col(p[k]) -= w[k] * kd;
+  }
+}
+
+double FibreMatrixBinding::stiffness_bound(const Positions&) const {
+  return bound_;
+}
+
+void FibreMatrixBinding::add_hessian(const Positions&, Triplets& hessian) const {
+  hessian.reserve(hessian.size() + 48 * p_.size());
+  for (std::size_t b = 0; b < p_.size(); ++b)
+    for (int r = 0; r < 4; ++r)
+      for (int c = 0; c < 4; ++c) {
+        const double v = k_ * w_[b][r] * w_[b][c];
+        if (v == 0.0)
+          continue;
+        for (int a = 0; a < 3; ++a)
+          hessian.emplace_back(3 * p_[b][r] + a, 3 * p_[b][c] + a, v);
+      }
+}
+
+void FibreMatrixBinding::add_virial(const Positions& x, const Eigen::VectorXd& weight,
+                                    Eigen::Matrix3d& virial) const {
+  for (std::size_t b = 0; b < p_.size(); ++b) {
+    const auto& p = p_[b];
+    const auto& w = w_[b];
+    const Vector3d kd =
+        k_ * (w[0] * x.col(p[0]) + w[1] * x.col(p[1]) + w[2] * x.col(p[2]) + w[3] * x.col(p[3]));
+    const Vector3d c = 0.25 * (x.col(p[0]) + x.col(p[1]) + x.col(p[2]) + x.col(p[3]));
+    const double we = 0.25 * (weight[p[0]] + weight[p[1]] + weight[p[2]] + weight[p[3]]);
+    for (int k = 0; k < 4; ++k)
+      virial -= (we * w[k]) * (x.col(p[k]) - c) * kd.transpose();
+  }
+}
+
+double FibreMatrixBinding::max_distance(const Positions& x) const {
+  double m = 0.0;
+  for (std::size_t b = 0; b < p_.size(); ++b) {
+    const auto& p = p_[b];
+    const auto& w = w_[b];
+    m = std::max(
+        m,
+        (w[0] * x.col(p[0]) + w[1] * x.col(p[1]) + w[2] * x.col(p[2]) + w[3] * x.col(p[3])).norm());
+  }
+  return m;
+}
+
+} // namespace mesowall::dpd

@@ -1,0 +1,102 @@
+#include <mesowall/dpd/terms/luminal_pressure.h>
+#include <mesowall/dpd/terms/term_geometry.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace mesowall::dpd {
+
+using Eigen::Vector3d;
+
+LuminalPressure::LuminalPressure(const WallMesh& mesh, double pressure_kPa)
+    : p_(pressure_kPa) {
+  const auto& tris = mesh.topology.triangles;
+  if (mesh.triangle_h0.size() != static_cast<Eigen::Index>(tris.size()))
+    throw std::runtime_error("LuminalPressure: triangle_h0 size does not match the triangles");
+  const Eigen::Index n = mesh.X0.cols();
+  for (std::size_t t = 0; t < tris.size(); ++t) {
+    const auto& v = tris[t];
+    for (int a = 0; a < 3; ++a)
+      if (v[a] < 0 || v[a] >= n)
+        throw std::runtime_error("LuminalPressure: triangle " + std::to_string(t) +
+                                 " has an invalid particle index");
+    tri_.push_back(v);
+    const double a0 =
+        0.5 *
+        (mesh.X0.col(v[1]) - mesh.X0.col(v[0])).cross(mesh.X0.col(v[2]) - mesh.X0.col(v[0])).norm();
+    h0a0_.push_back(mesh.triangle_h0[static_cast<Eigen::Index>(t)] * a0);
+  }
+  ratio_.assign(tri_.size(), 1.0);
+  scratch_.assign(static_cast<std::size_t>(n), 0.0);
+  freeze(mesh.X0);
+}
+
+void LuminalPressure::freeze(const Positions& x) {
+  for (std::size_t t = 0; t < tri_.size(); ++t) {
+    const auto& v = tri_[t];
+    const Vector3d c = (x.col(v[0]) + x.col(v[1]) + x.col(v[2])) / 3.0;
+    const double r = std::hypot(c.x(), c.y());
+    const double a = 0.5 * (x.col(v[1]) - x.col(v[0])).cross(x.col(v[2]) - x.col(v[0])).norm();
+    const double h = a > 0.0 ? h0a0_[t] / a : 0.0;
+    ratio_[t] = r > 0.0 ? (r - 0.5 * h) / r : 1.0;
+  }
+}
+
+void LuminalPressure::update_coefficients(const Particles& particles) {
+  freeze(particles.x);
+}
+
+double LuminalPressure::energy(const Positions& x) const {
+  double e = 0.0;
+  for (std::size_t t = 0; t < tri_.size(); ++t) {
+    const auto& v = tri_[t];
+    e -= p_ * ratio_[t] * x.col(v[0]).dot(x.col(v[1]).cross(x.col(v[2]))) / 6.0;
+  }
+  return e;
+}
+
+void LuminalPressure::add_forces(const Positions& x, Positions& f) const {
+  for (std::size_t t = 0; t < tri_.size(); ++t) {
+    const auto& v = tri_[t];
+    const Vector3d fi =
+        (p_ * ratio_[t] / 6.0) * (x.col(v[1]) - x.col(v[0])).cross(x.col(v[2]) - x.col(v[0]));
+    f.col(v[0]) += fi;
+    f.col(v[1]) += fi;
+    f.col(v[2]) += fi;
+  }
+}
+
+double LuminalPressure::stiffness_bound(const Positions& x) const {
+  // |d f_i / d x_j| = |P_eff|/6 |x_{j+2} - x_{j+1}|: sum over incident triangles of the
+  // diagonal-block norm of the symmetrised stiffness is zero, so bound the off-diagonal coupling.
+  std::fill(scratch_.begin(), scratch_.end(), 0.0);
+  for (std::size_t t = 0; t < tri_.size(); ++t) {
+    const auto& v = tri_[t];
+    const double pe = std::abs(p_ * ratio_[t]) / 6.0;
+    for (int k = 0; k < 3; ++k)
+      scratch_[static_cast<std::size_t>(v[k])] +=
+          pe * ((x.col(v[(k + 1) % 3]) - x.col(v[k])).norm() +
+                (x.col(v[(k + 2) % 3]) - x.col(v[k])).norm());
+  }
+  return scratch_.empty() ? 0.0 : *std::max_element(scratch_.begin(), scratch_.end());
+}
+
+void LuminalPressure::add_hessian(const Positions& x, Triplets& hessian) const {
+  // f_i = (P_eff/6) n for i in t, d n / d x_j = J_j = [x_{j+2} - x_{j+1}]_x.
+  // K = -(df/dx + df/dx^T)/2, block (i, j) = (P_eff/12)(J_i - J_j) (J skew).
+  hessian.reserve(hessian.size() + 54 * tri_.size());
+  for (std::size_t t = 0; t < tri_.size(); ++t) {
+    const auto& v = tri_[t];
+    const double c = p_ * ratio_[t] / 12.0;
+    Eigen::Matrix3d j[3];
+    for (int k = 0; k < 3; ++k)
+      j[k] = terms::cross_matrix(x.col(v[(k + 2) % 3]) - x.col(v[(k + 1) % 3]));
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b)
+        if (a != b)
+          terms::push_block(hessian, v[a], v[b], c * (j[a] - j[b]));
+  }
+}
+
+} // namespace mesowall::dpd
