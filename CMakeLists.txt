@@ -29,6 +29,11 @@ if(MESOWALL_WITH_DEALII AND NOT deal.II_FOUND)
   message(FATAL_ERROR "deal.II 9.4 not found: install libdeal.ii-dev (scripts/install-deps.sh)")
 endif()
 
+# Import deal.II's target (its interface carries Trilinos, p4est, ... that its headers need).
+if(deal.II_FOUND AND NOT TARGET ${DEAL_II_TARGET_RELEASE} AND EXISTS "${DEAL_II_TARGET_CONFIG}")
+  include(${DEAL_II_TARGET_CONFIG})
+endif()
+
 # Links a target against the release deal.II library with keyword signatures (deal.II's own
 # deal_ii_setup_target() uses the plain signature, which cannot be mixed with ours), without -g.
 function(mesowall_use_dealii target)

@@ -1,1 +1,0 @@
-namespace mesowall::compare { void placeholder() {} }
