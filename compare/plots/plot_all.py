@@ -1,0 +1,47 @@
+#!/usr/bin/python3
+"""Every plot of a results folder: for each case folder (one with model CSVs) its figure and
+difference plot; every convergence_*.csv and work_precision*.csv found anywhere below.
+
+Usage: /usr/bin/python3 compare/plots/plot_all.py RESULTS_DIR
+Prints the PNG paths it wrote, one per line."""
+
+import os
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import mesowall_plots as mp  # noqa: E402
+from plot_case import plot_case  # noqa: E402
+from plot_convergence import plot_convergence  # noqa: E402
+from plot_work_precision import plot_work_precision  # noqa: E402
+
+
+def main(argv):
+    if len(argv) != 2:
+        print(__doc__, file=sys.stderr)
+        return 2
+    root = argv[1]
+    if not os.path.isdir(root):
+        print(f"plot_all: {root} is not a folder", file=sys.stderr)
+        return 2
+    n = 0
+    for dirpath, _, files in sorted(os.walk(root)):
+        if mp.load_models(dirpath):
+            for p in plot_case(dirpath):
+                print(p)
+                n += 1
+        for f in sorted(files):
+            path = os.path.join(dirpath, f)
+            out = None
+            if f.startswith("convergence") and f.endswith(".csv"):
+                out = plot_convergence(path)
+            elif f.startswith("work_precision") and f.endswith(".csv"):
+                out = plot_work_precision(path)
+            if out:
+                print(out)
+                n += 1
+    print(f"plot_all: {n} figures", file=sys.stderr)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))
