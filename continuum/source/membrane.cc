@@ -89,39 +89,51 @@ double hoop_lambda_theta(const MembraneLaw& law, double R, double lambda_z, doub
     return T(0) - P * r_in;
   };
   std::ostringstream what;
-  what << "membrane tube hoop equation (P = " << P << " kPa, lambda_z = " << lambda_z << ")";
+  what << "membrane tube hoop equation at prescribed lambda_z = " << lambda_z << " (P = " << P
+       << " kPa; no sign change means no equilibrium at this stretch: limit point)";
   return solve_increasing(g, guess, what.str(), warm ? warm_options() : cold_options(), n_eval);
 }
 
-/// State at pressure P, the hoop equation solved, with axial_quantity(state) = value for λz.
-TubeState solve_axial(const MembraneLaw& law, double R, double P,
-                      double (*quantity)(const TubeState&), double value, const TubeState* guess,
-                      const char* what) {
+/// Which axial resultant a tube mode prescribes.
+enum class Axial { wall, closed };
+
+/// State at pressure P with the prescribed axial resultant `value`: for each trial λθ the axial
+/// condition is solved for λz (always solvable: the axial tension grows with λz), then λθ is found
+/// from the hoop equation. (This order avoids the limit point of the hoop equation at fixed λz,
+/// e.g. of a neo-Hookean tube, which the open tube does not have.)
+TubeState solve_axial(const MembraneLaw& law, double R, double P, Axial axial, double value,
+                      const TubeState* guess, const char* what) {
   int n_eval = 0;
-  double lt = guess ? guess->lambda_theta : 1.0;
+  double lz = guess ? guess->lambda_z : 1.0;
   bool warm = guess != nullptr;
-  auto h = [&](double lz) {
-    lt = hoop_lambda_theta(law, R, lz, P, lt, warm, &n_eval);
+  auto axial_stretch = [&](double lt) {
+    auto q = [&](double z) {
+      const TubeState s = membrane_tube_state(law, R, lt, z);
+      return (axial == Axial::wall ? s.axial_force_wall
+                                   : s.axial_force_wall - pi * s.r_in * s.r_in * P) -
+             value;
+    };
+    std::ostringstream os;
+    os << "membrane tube, " << what << ", axial balance (P = " << P << " kPa, lambda_theta = " << lt
+       << ", target " << value << " mN)";
+    lz = solve_increasing(q, lz, os.str(), warm ? warm_options() : cold_options(), &n_eval);
     warm = true;
-    return quantity(membrane_tube_state(law, R, lt, lz)) - value;
+    return lz;
+  };
+  auto hoop = [&](double lt) {
+    const double z = axial_stretch(lt);
+    const Eigen::Vector2d T = law.tensions(lt, z);
+    return T(0) - P * (R * lt - 0.5 * law.thickness(lt, z));
   };
   std::ostringstream os;
-  os << "membrane tube, " << what << " (P = " << P << " kPa, target " << value << " mN)";
-  const double lz = solve_increasing(h, guess ? guess->lambda_z : 1.0, os.str(),
+  os << "membrane tube, " << what << ", hoop balance (P = " << P << " kPa)";
+  const double lt = solve_increasing(hoop, guess ? guess->lambda_theta : 1.0, os.str(),
                                      guess ? warm_options() : cold_options(), &n_eval);
-  lt = hoop_lambda_theta(law, R, lz, P, lt, true, &n_eval);
-  TubeState s = membrane_tube_state(law, R, lt, lz);
+  TubeState s = membrane_tube_state(law, R, lt, axial_stretch(lt));
   s.pressure = P;
   s.axial_force_closed = s.axial_force_wall - pi * s.r_in * s.r_in * P;
   s.n_evaluations = n_eval;
   return s;
-}
-
-double wall_force(const TubeState& s) {
-  return s.axial_force_wall;
-}
-double closed_force(const TubeState& s) {
-  return s.axial_force_closed;
 }
 
 } // namespace
@@ -129,19 +141,19 @@ double closed_force(const TubeState& s) {
 TubeState solve_tube_open(const MembraneLaw& law, double R, double H, double P,
                           const TubeState* guess) {
   check_geometry("solve_tube_open", R, R, H);
-  return solve_axial(law, R, P, wall_force, 0.0, guess, "open ends");
+  return solve_axial(law, R, P, Axial::wall, 0.0, guess, "open ends");
 }
 
 TubeState solve_tube_wall_force(const MembraneLaw& law, double R, double H, double N, double P,
                                 const TubeState* guess) {
   check_geometry("solve_tube_wall_force", R, R, H);
-  return solve_axial(law, R, P, wall_force, N, guess, "prescribed wall axial force");
+  return solve_axial(law, R, P, Axial::wall, N, guess, "prescribed wall axial force");
 }
 
 TubeState solve_tube_force(const MembraneLaw& law, double R, double H, double f_closed, double P,
                            const TubeState* guess) {
   check_geometry("solve_tube_force", R, R, H);
-  return solve_axial(law, R, P, closed_force, f_closed, guess,
+  return solve_axial(law, R, P, Axial::closed, f_closed, guess,
                      "prescribed closed-vessel axial force");
 }
 

@@ -121,18 +121,26 @@ double ThickWallTube::inner_radius(double lambda_z, double P, double r_in_guess,
 
 TubeState ThickWallTube::solve_axial(double P, double (*quantity)(const TubeState&), double value,
                                      const TubeState* guess, const char* what) const {
+  // For each trial r_in the axial condition is solved for λz, then r_in from the pressure
+  // (avoids the limit point of the inflation at fixed λz that open tubes do not have).
   int n_eval = 0;
-  double r_in = guess ? guess->r_in : -1.0;
-  auto h = [&](double lz) {
-    r_in = inner_radius(lz, P, r_in, &n_eval);
-    return quantity(state(r_in, lz)) - value;
+  double lz = guess ? guess->lambda_z : 1.0;
+  bool warm = guess != nullptr;
+  auto axial_stretch = [&](double r_in) {
+    auto q = [&](double z) { return quantity(state(r_in, z)) - value; };
+    std::ostringstream os;
+    os << "thick-wall tube, " << what << ", axial balance (r_in = " << r_in << " mm, target "
+       << value << " mN)";
+    lz = solve_increasing(q, lz, os.str(), options(warm, 1.0), &n_eval);
+    warm = true;
+    return lz;
   };
+  auto pressure = [&](double r_in) { return state(r_in, axial_stretch(r_in)).pressure - P; };
   std::ostringstream os;
-  os << "thick-wall tube, " << what << " (P = " << P << " kPa, target " << value << " mN)";
-  RootOptions o = options(guess != nullptr, 1.0);
-  const double lz = solve_increasing(h, guess ? guess->lambda_z : 1.0, os.str(), o, &n_eval);
-  r_in = inner_radius(lz, P, r_in, &n_eval);
-  TubeState s = state(r_in, lz);
+  os << "thick-wall tube, " << what << ", pressure balance (P = " << P << " kPa)";
+  const double r_in = solve_increasing(pressure, guess ? guess->r_in : R_in_, os.str(),
+                                       options(guess != nullptr, R_), &n_eval);
+  TubeState s = state(r_in, axial_stretch(r_in));
   s.n_evaluations = n_eval;
   return s;
 }

@@ -116,9 +116,9 @@ double GohMaterial::guarded_exp(int i, double E) const {
 }
 
 double GohMaterial::fibre_energy(int i, double E) const {
-  if (!active(E))
-    return 0.0;
   const auto& f = parameters_.families[static_cast<std::size_t>(i)];
+  if (!active(E) || f.k1 == 0.0)
+    return 0.0;
   const double x = f.k2 * E * E;
   guarded_exp(i, E);
   // k1/(2 k2) (e^x − 1) = k1/2 E² (e^x − 1)/x, finite as k2 → 0.
@@ -127,15 +127,15 @@ double GohMaterial::fibre_energy(int i, double E) const {
 }
 
 double GohMaterial::fibre_d1(int i, double E) const {
-  if (!active(E))
+  if (!active(E) || parameters_.families[static_cast<std::size_t>(i)].k1 == 0.0)
     return 0.0;
   return parameters_.families[static_cast<std::size_t>(i)].k1 * E * guarded_exp(i, E);
 }
 
 double GohMaterial::fibre_d2(int i, double E) const {
-  if (!active(E))
-    return 0.0;
   const auto& f = parameters_.families[static_cast<std::size_t>(i)];
+  if (!active(E) || f.k1 == 0.0)
+    return 0.0;
   return f.k1 * (1.0 + 2.0 * f.k2 * E * E) * guarded_exp(i, E);
 }
 

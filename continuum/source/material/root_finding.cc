@@ -105,8 +105,16 @@ double solve_increasing(const std::function<double(double)>& g, double x0, const
     }
     const double tol1 = 2.0 * eps * std::abs(b) + 0.5 * o.x_tol_rel * std::abs(b);
     const double xm = 0.5 * (c - b);
-    if (std::abs(xm) <= tol1 || fb == 0.0)
+    if (std::abs(xm) <= tol1 || fb == 0.0) {
+      if (std::abs(fc) >= huge && fb != 0.0) {
+        std::ostringstream os;
+        os << what << ": the residual jumps from " << fb
+           << " to a fibre-exponent overflow at x = " << b
+           << " (the root lies beyond GohMaterial::max_exponent)";
+        throw std::runtime_error(os.str());
+      }
       return finish(b);
+    }
     if (std::abs(e) >= tol1 && std::abs(fa) > std::abs(fb) && std::abs(fa) < huge &&
         std::abs(fc) < huge) {
       const double s = fb / fa;
