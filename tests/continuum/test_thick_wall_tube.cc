@@ -183,3 +183,22 @@ TEST(ThickWallTube, SweepTiming21Steps) {
   std::printf("thick-wall 21-step open-end sweep (alpha 30, 24 points): %.3f ms (best of 5)\n",
               best);
 }
+
+TEST(ThickWallTube, NeoHookeOpenEndsSolveBeyondTheFixedStretchPressureBound) {
+  // Plane strain (λz = 1) neo-Hooke: P(r_in) increases towards μ ln(R_out/R_in) (= 0.69 kPa
+  // here) as r_in → ∞, so 1 kPa has no equilibrium at λz = 1, while the open tube (free λz)
+  // has one.
+  const double mu = 7.64;
+  const GohMaterial m(GohParameters::two_fibre_tube(mu, 0.0, 524.6, 0.5));
+  const ThickWallTube tw(m, R, H);
+  const double bound = mu * std::log((R + 0.5 * H) / (R - 0.5 * H));
+  EXPECT_LT(bound, 1.0);
+  EXPECT_THROW(tw.solve_stretch(1.0, 1.0), std::runtime_error);
+  EXPECT_NO_THROW(tw.solve_stretch(1.0, 0.9 * bound));
+  const TubeState s = tw.solve_open(1.0);
+  double P, f;
+  simpson_reference(m, s.r_in, s.lambda_z, P, f);
+  EXPECT_NEAR(P, 1.0, 1e-9);
+  EXPECT_NEAR(f + pi * s.r_in * s.r_in * P, 0.0, 1e-8 * std::abs(f));
+  EXPECT_LT(s.lambda_z, 1.0); // an inflated open neo-Hooke tube shortens
+}
