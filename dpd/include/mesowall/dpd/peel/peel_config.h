@@ -19,6 +19,16 @@
 
 namespace mesowall::dpd {
 
+/// Table 4 fibres: two-fibre ±30° diamonds, k1 = 996.6 kPa, k2 = 524.6, k_mf = 0.1 mN/mm.
+inline FibreConfig peel_table4_fibres() {
+  FibreConfig f;
+  f.layout = FibreConfig::Layout::two_fibre;
+  f.alpha_deg = 30.0;
+  f.diagonal = FibreLaw{996.6, 524.6};
+  f.k_mf = 0.1;
+  return f;
+}
+
 /// Everything that defines one peel test and its ensemble of seeds.
 struct PeelConfig {
   std::string name = "peel";
@@ -30,7 +40,7 @@ struct PeelConfig {
   double l0 = 0.206;       ///< requested matrix edge length (mm), table 2 resolution
   int refinement = 0;      ///< each level halves l0
   MatrixConfig matrix;     ///< table 4: mu0 = 7.64 kPa (model as in the other cases)
-  FibreConfig fibres;      ///< table 4: k1 = 996.6 kPa, k2 = 524.6, k_mf = 0.1 mN/mm; alpha from y
+  FibreConfig fibres = peel_table4_fibres(); ///< table 4: k1 = 996.6 kPa, k2 = 524.6, k_mf = 0.1 mN/mm; alpha from y
 
   // ---- inter-layer bonds (table 4) ----
   double k_mm_mean = 0.005;    ///< bond stiffness mean (mN/mm = N/m)
@@ -45,18 +55,30 @@ struct PeelConfig {
   double precrack_length = 0.75; ///< unbonded length at the pulled edge (mm): the initial gap
 
   // ---- drive and dynamics ----
-  double pull_velocity = 1.0;    ///< speed of each grip (mm/s), opposite directions along z
+  /// Speed of each grip (mm/s), opposite directions along z; <= 0: travel_per_step / dt.
+  double pull_velocity = 0.0;
+  /// Grips free to slide along y as rigid bodies (rollers: the arms hang straight from the front,
+  /// the tail needs no drag); false: grips fully prescribed (fixed y and x).
+  bool grips_slide_in_y = true;
+  /// Grip travel per time step (mm) when pull_velocity <= 0; <= 0: l_crit_mean / 50.
+  double travel_per_step = 0.0;
   double end_displacement = 0.0; ///< travel of each grip (mm); <= 0: until fully released
   /// Extra grip travel after the last bond broke (mm), so that the released layer is followed.
   double release_travel = 0.2;
   long max_steps = 2000000;      ///< hard limit on time steps
   double time_step = 0.0;        ///< s; <= 0: time_step_safety * min over terms of sqrt(m / k)
   double time_step_safety = 0.3; ///< fraction of the stability bound used when time_step <= 0
-  double particle_mass = 1e-6;   ///< algorithmic mass per particle (mN s^2 / mm = kg)
-  double dissipation_gamma = -1; ///< DPD gamma on bonded pairs (mN s/mm); < 0: critical default
+  /// Mass per particle (mN s^2/mm = kg); <= 0: density * layer volume / particles per layer.
+  double particle_mass = 0.0;
+  double density = 1.0e-6;       ///< kg/mm^3 (1 g/cm^3), used when particle_mass <= 0
+  /// DPD gamma on bonded pairs (mN s/mm); < 0: gamma_fraction * m / (dt z_max), z_max the largest
+  /// number of pairs of a particle (damping rate gamma_fraction per step at the stiff end).
+  double dissipation_gamma = -1.0;
+  double gamma_fraction = 0.1;   ///< used when dissipation_gamma < 0
   double temperature_kBT = 0.0;  ///< DPD random-force energy (mJ); 0: no random force
   std::vector<std::uint64_t> seeds = {1}; ///< one run per seed (bond draws and noise)
   int n_threads = 1;             ///< seeds run in parallel on this many threads
+  int n_pair_threads = 1;        ///< threads for the DPD pair forces within one run
 
   // ---- output ----
   int n_output_rows = 400;       ///< rows of peel.csv (sampled evenly in grip travel)

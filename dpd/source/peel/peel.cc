@@ -1,0 +1,443 @@
+#include <mesowall/dpd/peel/peel.h>
+
+#include <mesowall/dpd/mesh/sheet.h>
+#include <mesowall/dpd/terms/dpd_pair_forces.h>
+#include <mesowall/dpd/terms/fibre_matrix_binding.h>
+#include <mesowall/dpd/terms/fibre_springs.h>
+#include <mesowall/dpd/terms/neo_hookean_matrix.h>
+
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+namespace mesowall::dpd {
+
+std::vector<double> draw_positive_normal(std::size_t n, double mean, double sd,
+                                         PeelConfig::Truncation truncation,
+                                         double clamp_fraction, std::uint64_t seed,
+                                         std::uint64_t stream) {
+  if (!(mean > 0.0) || !(sd >= 0.0))
+    throw std::invalid_argument("draw_positive_normal: need mean > 0 and sd >= 0 (mean " +
+                                std::to_string(mean) + ", sd " + std::to_string(sd) + ")");
+  std::vector<double> out(n);
+  for (std::size_t b = 0; b < n; ++b) {
+    double v = mean;
+    if (sd > 0.0) {
+      for (std::uint64_t attempt = 0;; ++attempt) {
+        v = mean + sd * counter_rng::normal(b, stream, attempt, seed);
+        if (v > 0.0)
+          break;
+        if (truncation == PeelConfig::Truncation::clamp) {
+          v = clamp_fraction * mean;
+          break;
+        }
+        if (attempt > 1000000)
+          throw std::runtime_error("draw_positive_normal: no positive draw (mean/sd too small)");
+      }
+    }
+    out[b] = v;
+  }
+  return out;
+}
+
+namespace {
+
+std::vector<FibreLaw> laws_for(const Topology& topo, const FibreConfig& f) {
+  std::vector<FibreLaw> laws;
+  for (const auto& fam : topo.fibre_families) {
+    if (fam.name.rfind("circumferential", 0) == 0)
+      laws.push_back(f.circumferential);
+    else if (fam.name.rfind("axial", 0) == 0)
+      laws.push_back(f.axial);
+    else
+      laws.push_back(f.diagonal);
+  }
+  return laws;
+}
+
+} // namespace
+
+PeelScene build_peel_scene(const PeelConfig& c, std::uint64_t seed) {
+  if (!(c.thickness > 0.0) || !(c.width > 0.0) || !(c.length > 0.0))
+    throw std::invalid_argument("build_peel_scene: width, length and thickness must be > 0");
+  GeometryConfig g;
+  g.kind = GeometryConfig::Kind::sheet;
+  g.width = c.width;
+  g.length = c.length;
+  g.thickness = 0.5 * c.thickness;
+  g.l0 = c.l0;
+  g.refinement = c.refinement;
+  const WallMesh one = make_sheet(g, c.fibres);
+  const int nm = one.n_matrix_particles();
+  const int nf = one.n_fibre_particles();
+  const int n1 = nm + nf;
+  const int n = 2 * n1;
+  for (int i = 0; i < nm; ++i)
+    if (one.kind[static_cast<std::size_t>(i)] != ParticleKind::matrix)
+      throw std::runtime_error("build_peel_scene: make_sheet did not put matrix particles first");
+  // combined order: layer 0 matrix, layer 1 matrix, layer 0 fibres, layer 1 fibres
+  auto map = [&](int layer, int i) { return i < nm ? i + layer * nm : 2 * nm + layer * nf + (i - nm); };
+  const int nt = static_cast<int>(one.topology.triangles.size());
+  const double spacing = 0.5 * c.thickness; // mid-surfaces H/2 apart
+
+  PeelScene ps;
+  ps.n_matrix_per_layer = nm;
+  ps.n_particles_per_layer = n1;
+  WallMesh& m = ps.scene.mesh;
+  m.X0.setZero(3, n);
+  m.kind.assign(static_cast<std::size_t>(n), ParticleKind::matrix);
+  m.layer.assign(static_cast<std::size_t>(n), 0);
+  m.h0.setZero(n);
+  m.triangle_h0.setZero(2 * nt);
+  Topology& t = m.topology;
+  t.fibre_families.resize(one.topology.fibre_families.size());
+  double ymin = std::numeric_limits<double>::infinity(), ymax = -ymin, xmin = ymin, xmax = -ymin;
+  for (int i = 0; i < nm; ++i) {
+    ymin = std::min(ymin, one.X0(1, i));
+    ymax = std::max(ymax, one.X0(1, i));
+    xmin = std::min(xmin, one.X0(0, i));
+    xmax = std::max(xmax, one.X0(0, i));
+  }
+  ps.width = xmax - xmin;
+  ps.length = ymax - ymin;
+  for (int layer = 0; layer < 2; ++layer) {
+    for (int i = 0; i < n1; ++i) {
+      const int k = map(layer, i);
+      m.X0.col(k) = one.X0.col(i);
+      m.X0(2, k) += layer * spacing;
+      m.kind[static_cast<std::size_t>(k)] = one.kind[static_cast<std::size_t>(i)];
+      m.layer[static_cast<std::size_t>(k)] = static_cast<std::uint8_t>(layer);
+      m.h0[k] = one.h0[i];
+    }
+    for (int tr = 0; tr < nt; ++tr) {
+      const Triangle& tri = one.topology.triangles[static_cast<std::size_t>(tr)];
+      t.triangles.push_back({map(layer, tri[0]), map(layer, tri[1]), map(layer, tri[2])});
+      m.triangle_h0[layer * nt + tr] = one.triangle_h0[tr];
+    }
+    for (const Bond& e : one.topology.matrix_edges)
+      t.matrix_edges.push_back({map(layer, e[0]), map(layer, e[1])});
+    for (std::size_t fi = 0; fi < one.topology.fibre_families.size(); ++fi) {
+      const auto& src = one.topology.fibre_families[fi];
+      auto& dst = t.fibre_families[fi];
+      dst.name = src.name;
+      for (std::size_t b = 0; b < src.bonds.size(); ++b) {
+        dst.bonds.push_back({map(layer, src.bonds[b][0]), map(layer, src.bonds[b][1])});
+        dst.d_f0.push_back(src.d_f0[b]);
+      }
+    }
+    for (const Binding& bd : one.topology.bindings)
+      t.bindings.push_back(Binding{map(layer, bd.particle), bd.triangle + layer * nt, bd.bary});
+    for (const auto& [name, group] : one.topology.groups) {
+      auto& dst = t.groups["layer" + std::to_string(layer) + "_" + name];
+      for (int i : group)
+        dst.push_back(map(layer, i));
+    }
+  }
+  ps.grip[0] = t.groups.at("layer0_y_min");
+  ps.grip[1] = t.groups.at("layer1_y_min");
+
+  // reference interface area of each matrix particle of layer 0: a third of its triangles' areas
+  std::vector<double> area(static_cast<std::size_t>(nm), 0.0);
+  for (const Triangle& tri : one.topology.triangles) {
+    const Eigen::Vector3d a = one.X0.col(tri[1]) - one.X0.col(tri[0]);
+    const Eigen::Vector3d b = one.X0.col(tri[2]) - one.X0.col(tri[0]);
+    const double A = 0.5 * a.cross(b).norm();
+    for (int v : tri)
+      if (v < nm)
+        area[static_cast<std::size_t>(v)] += A / 3.0;
+  }
+  // bonds between matching matrix particles outside the pre-crack; draws indexed by particle
+  const auto kdraw = draw_positive_normal(static_cast<std::size_t>(nm), c.k_mm_mean, c.k_mm_sd,
+                                          c.truncation, c.clamp_fraction, seed, 1);
+  const auto ldraw = draw_positive_normal(static_cast<std::size_t>(nm), c.l_crit_mean,
+                                          c.l_crit_sd, c.truncation, c.clamp_fraction, seed, 2);
+  std::vector<double> rest, kk, lc;
+  for (int i = 0; i < nm; ++i) {
+    const double y = one.X0(1, i) - ymin;
+    if (y < c.precrack_length - 1e-9 * c.l0) {
+      ps.precrack_area += area[static_cast<std::size_t>(i)];
+      continue;
+    }
+    t.layer_bonds.push_back({map(0, i), map(1, i)});
+    rest.push_back(spacing);
+    kk.push_back(kdraw[static_cast<std::size_t>(i)]);
+    lc.push_back(ldraw[static_cast<std::size_t>(i)]);
+    ps.bond_area.push_back(area[static_cast<std::size_t>(i)]);
+    ps.bond_y.push_back(y);
+  }
+
+  // particles
+  Particles& p = ps.scene.particles;
+  p.resize(n);
+  p.x = m.X0;
+  p.thickness = m.h0;
+  p.kind = m.kind;
+  p.layer = m.layer;
+
+  // terms: each layer's matrix, fibres, binding (one term each over both layers), layer bonds
+  if (c.matrix.model != MatrixConfig::Model::neo_hookean)
+    throw std::runtime_error("build_peel_scene: only the neo_hookean matrix is wired into the "
+                             "peel scene (matrix model wlc_pow not available here)");
+  ps.scene.terms.push_back(std::make_unique<NeoHookeanMatrix>(m, c.matrix.mu0));
+  if (!t.fibre_families.empty()) {
+    ps.scene.terms.push_back(std::make_unique<FibreSprings>(m, laws_for(t, c.fibres)));
+    const double k_mf = c.fibres.k_mf >= 0.0 ? c.fibres.k_mf : 1e4 * c.matrix.mu0 * g.thickness;
+    if (!t.bindings.empty() && k_mf > 0.0)
+      ps.scene.terms.push_back(std::make_unique<FibreMatrixBinding>(m, k_mf));
+  }
+  auto bonds = std::make_unique<LayerBonds>(t.layer_bonds, rest, kk, lc);
+  ps.bonds = bonds.get();
+  ps.scene.terms.push_back(std::move(bonds));
+  ps.scene.force_unit = c.matrix.mu0 * c.thickness * c.l0;
+
+  // DPD pairs of the layers: matrix edges and fibre bonds
+  ps.base_pairs = t.matrix_edges;
+  for (const auto& fam : t.fibre_families)
+    ps.base_pairs.insert(ps.base_pairs.end(), fam.bonds.begin(), fam.bonds.end());
+  return ps;
+}
+
+namespace {
+
+std::vector<Bond> all_pairs(const PeelScene& ps) {
+  std::vector<Bond> pairs = ps.base_pairs;
+  const auto intact = ps.bonds->intact_pairs();
+  pairs.insert(pairs.end(), intact.begin(), intact.end());
+  return pairs;
+}
+
+void write_positions(const std::string& path, const Particles& p) {
+  std::ofstream out(path);
+  if (!out)
+    throw std::runtime_error("cannot write " + path);
+  out << "x,y,z,layer,kind\n" << std::setprecision(9);
+  for (Eigen::Index i = 0; i < p.size(); ++i)
+    out << p.x(0, i) << ',' << p.x(1, i) << ',' << p.x(2, i) << ',' << int(p.layer[i]) << ','
+        << int(p.kind[i]) << '\n';
+}
+
+} // namespace
+
+PeelRun run_peel_seed(const PeelConfig& c, std::uint64_t seed, const PeelRunOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  PeelScene ps = build_peel_scene(c, seed);
+  Particles& p = ps.scene.particles;
+  PeelRun run;
+  run.seed = seed;
+  run.n_particles = p.size();
+  run.n_bonds = static_cast<long>(ps.bonds->n_bonds());
+
+  const double mass = c.particle_mass > 0.0
+                          ? c.particle_mass
+                          : c.density * 0.5 * c.thickness * ps.width * ps.length /
+                                ps.n_particles_per_layer;
+  p.mass.setConstant(mass);
+  run.particle_mass = mass;
+
+  // time step from the stiffest terms (sum of bounds), then gamma, then the pull velocity
+  double kbound = 0.0;
+  for (const auto& term : ps.scene.terms)
+    kbound += term->stiffness_bound(p.x);
+  const double dt0 = c.time_step > 0.0 ? c.time_step : c.time_step_safety * 2.0 * std::sqrt(mass / kbound);
+  DpdPairForces pairs(all_pairs(ps), 0.0, 0.0, seed, c.n_pair_threads);
+  double gamma = c.dissipation_gamma;
+  if (gamma < 0.0) {
+    DpdPairForces probe(all_pairs(ps), 1.0, 0.0, seed);
+    const double zmax = 0.5 * probe.damping_bound(p.size()); // largest pair count
+    gamma = c.gamma_fraction * mass / (dt0 * std::max(1.0, zmax));
+  }
+  pairs = DpdPairForces(all_pairs(ps), gamma, c.temperature_kBT, seed, c.n_pair_threads);
+  run.gamma = gamma;
+  double v = c.pull_velocity;
+  if (!(v > 0.0)) {
+    const double travel = c.travel_per_step > 0.0 ? c.travel_per_step : c.l_crit_mean / 50.0;
+    v = travel / dt0;
+  }
+  run.pull_velocity = v;
+
+  std::vector<RigidDrive> drives(2);
+  drives[0].particles = ps.grip[0];
+  drives[0].velocity = Eigen::Vector3d(0.0, 0.0, -v);
+  drives[1].particles = ps.grip[1];
+  drives[1].velocity = Eigen::Vector3d(0.0, 0.0, v);
+  if (c.grips_slide_in_y)
+    drives[0].prescribed = drives[1].prescribed = {true, false, true};
+  VerletOptions vo;
+  vo.time_step = c.time_step;
+  vo.safety = c.time_step_safety;
+  VelocityVerlet vv(ps.scene, &pairs, drives, vo);
+
+  double broken_area = 0.0;
+  int max_broken = 0;
+  LayerBonds& bonds = *ps.bonds;
+  vv.after_step = [&](long step) -> std::optional<double> {
+    const double before = bonds.total_broken_energy();
+    const int nb = bonds.break_bonds(p.x, step);
+    if (nb == 0)
+      return std::nullopt;
+    max_broken = std::max(max_broken, nb);
+    for (std::size_t b = 0; b < bonds.n_bonds(); ++b)
+      if (bonds.broken_step(b) == step)
+        broken_area += ps.bond_area[b];
+    pairs.set_pairs(all_pairs(ps));
+    return bonds.total_broken_energy() - before;
+  };
+  vv.initialize();
+
+  const double full_travel_estimate = std::max(c.length - c.precrack_length, c.l0) + c.release_travel;
+  const double end_travel = c.end_displacement > 0.0 ? c.end_displacement : full_travel_estimate;
+  const int n_rows = std::max(2, c.n_output_rows);
+  const double row_travel = end_travel / n_rows;
+  run.table.columns = {"delamination_length_mm", "peel_force_per_width_mN_per_mm", "broken_bonds",
+                       "grip_displacement_mm", "time_s", "drive_work_mJ", "elastic_energy_mJ",
+                       "broken_energy_mJ", "dissipated_mJ", "kinetic_mJ", "audit_residual_mJ"};
+  auto force_per_width = [&] {
+    return 0.5 * (vv.drive_force(1).z() - vv.drive_force(0).z()) / ps.width;
+  };
+  auto add_row = [&](double mean_force) {
+    const EnergyAudit& a = vv.audit();
+    const double travel = v * vv.time();
+    run.table.add_row({(ps.precrack_area + broken_area) / ps.width, mean_force,
+                       static_cast<double>(bonds.n_broken()), travel, vv.time(), a.drive_work,
+                       a.potential, a.broken, a.dissipated, a.kinetic - a.kinetic0, a.residual()});
+    if (travel > 0.1 * end_travel && a.drive_work > 0.0)
+      run.max_kinetic_fraction = std::max(run.max_kinetic_fraction, (a.kinetic - a.kinetic0) / a.drive_work);
+  };
+  add_row(force_per_width());
+
+  int snapshot = 0;
+  auto maybe_snapshot = [&](bool force) {
+    if (c.n_snapshots <= 0 || options.output_dir.empty())
+      return;
+    const double travel = v * vv.time();
+    const double next = c.n_snapshots == 1 ? 0.0 : snapshot * end_travel / (c.n_snapshots - 1);
+    if (snapshot < c.n_snapshots && (travel >= next - 1e-12 || force)) {
+      std::ostringstream name;
+      name << options.output_dir << "/peel_seed" << seed << "_snapshot" << std::setw(3)
+           << std::setfill('0') << snapshot << ".csv";
+      write_positions(name.str(), p);
+      run.snapshot_files.push_back(name.str());
+      ++snapshot;
+    }
+  };
+  maybe_snapshot(false);
+
+  double fsum = 0.0;
+  long fcount = 0;
+  double next_row = row_travel;
+  double release_at = -1.0;
+  try {
+    while (vv.n_steps() < c.max_steps) {
+      vv.step();
+      fsum += force_per_width();
+      ++fcount;
+      const double travel = v * vv.time();
+      if (release_at < 0.0 && bonds.n_broken() == bonds.n_bonds())
+        release_at = travel;
+      bool done = c.end_displacement > 0.0 ? travel >= c.end_displacement
+                                           : (release_at >= 0.0 && travel >= release_at + c.release_travel);
+      if (travel >= next_row || done) {
+        add_row(fsum / std::max<long>(1, fcount));
+        fsum = 0.0;
+        fcount = 0;
+        next_row += row_travel;
+      }
+      maybe_snapshot(done && snapshot == c.n_snapshots - 1);
+      if (options.verbose && vv.n_steps() % 10000 == 0)
+        std::cerr << "peel seed " << seed << ": step " << vv.n_steps() << ", travel " << travel
+                  << " mm, broken " << bonds.n_broken() << "/" << bonds.n_bonds() << "\n";
+      if (done)
+        break;
+    }
+  } catch (const std::exception& e) {
+    throw std::runtime_error("peel seed " + std::to_string(seed) + ": " + e.what());
+  }
+  run.audit = vv.audit();
+  run.n_broken = static_cast<long>(bonds.n_broken());
+  run.broken_area = broken_area;
+  run.interface_toughness = broken_area > 0.0 ? bonds.total_broken_energy() / broken_area : 0.0;
+  run.n_steps = vv.n_steps();
+  run.max_broken_in_one_step = max_broken;
+  run.time_step = vv.time_step();
+  run.max_step_ratio = vv.max_step_ratio();
+  run.fully_released = bonds.n_broken() == bonds.n_bonds();
+  run.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!options.output_dir.empty())
+    run.table.write_csv(options.output_dir + "/peel_seed" + std::to_string(seed) + ".csv");
+  return run;
+}
+
+PeelResult run_peel(const PeelConfig& c, const PeelRunOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  PeelResult result;
+  const std::size_t ns = c.seeds.size();
+  result.runs.resize(ns);
+  std::vector<std::string> errors(ns);
+  std::atomic<std::size_t> next{0};
+  auto worker = [&] {
+    for (std::size_t k = next++; k < ns; k = next++) {
+      try {
+        result.runs[k] = run_peel_seed(c, c.seeds[k], options);
+      } catch (const std::exception& e) {
+        errors[k] = e.what();
+      }
+    }
+  };
+  const int nt = std::max(1, std::min<int>(c.n_threads, static_cast<int>(ns)));
+  std::vector<std::thread> threads;
+  for (int i = 1; i < nt; ++i)
+    threads.emplace_back(worker);
+  worker();
+  for (auto& th : threads)
+    th.join();
+  for (const auto& e : errors)
+    if (!e.empty())
+      throw std::runtime_error(e);
+  if (ns > 0) {
+    result.mean.columns = result.runs[0].table.columns;
+    std::size_t rows = result.runs[0].table.rows.size();
+    for (const auto& r : result.runs)
+      rows = std::min(rows, r.table.rows.size());
+    for (std::size_t i = 0; i < rows; ++i) {
+      std::vector<double> row(result.mean.columns.size(), 0.0);
+      for (const auto& r : result.runs)
+        for (std::size_t j = 0; j < row.size(); ++j)
+          row[j] += r.table.rows[i][j] / static_cast<double>(ns);
+      result.mean.add_row(row);
+    }
+    if (!options.output_dir.empty())
+      result.mean.write_csv(options.output_dir + "/peel_mean.csv");
+  }
+  result.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return result;
+}
+
+double mean_peel_force(const Table& table, double a_lo, double a_hi) {
+  const auto a = table.column("delamination_length_mm");
+  const auto f = table.column("peel_force_per_width_mN_per_mm");
+  double s = 0.0;
+  int n = 0;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (a[i] >= a_lo && a[i] <= a_hi) {
+      s += f[i];
+      ++n;
+    }
+  if (n == 0)
+    throw std::runtime_error("mean_peel_force: no row with delamination length in [" +
+                             std::to_string(a_lo) + ", " + std::to_string(a_hi) + "] mm");
+  return s / n;
+}
+
+} // namespace mesowall::dpd

@@ -1,0 +1,159 @@
+#include <mesowall/dpd/terms/layer_bonds.h>
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace mesowall::dpd {
+
+LayerBonds::LayerBonds(std::vector<Bond> bonds, std::vector<double> rest_length,
+                       std::vector<double> k, std::vector<double> l_crit)
+    : bonds_(std::move(bonds))
+    , rest_(std::move(rest_length))
+    , k_(std::move(k))
+    , l_crit_(std::move(l_crit)) {
+  const std::size_t n = bonds_.size();
+  if (rest_.size() != n || k_.size() != n || l_crit_.size() != n)
+    throw std::invalid_argument("LayerBonds: bonds, rest lengths, k and l_crit differ in size");
+  for (std::size_t b = 0; b < n; ++b) {
+    if (!(k_[b] >= 0.0) || !(rest_[b] >= 0.0) || !(l_crit_[b] > 0.0)) {
+      std::ostringstream s;
+      s << "LayerBonds: bond " << b << " (" << bonds_[b][0] << ", " << bonds_[b][1]
+        << ") has k = " << k_[b] << ", L = " << rest_[b] << ", l_crit = " << l_crit_[b]
+        << " (need k >= 0, L >= 0, l_crit > 0)";
+      throw std::invalid_argument(s.str());
+    }
+  }
+  intact_.assign(n, 1);
+  broken_energy_.assign(n, 0.0);
+  broken_step_.assign(n, -1);
+}
+
+double LayerBonds::extension(const Positions& x, std::size_t b) const {
+  return (x.col(bonds_[b][1]) - x.col(bonds_[b][0])).norm() - rest_[b];
+}
+
+double LayerBonds::energy(const Positions& x) const {
+  double e = 0.0;
+  for (std::size_t b = 0; b < bonds_.size(); ++b) {
+    if (!intact_[b])
+      continue;
+    const double s = extension(x, b);
+    e += 0.5 * k_[b] * s * s;
+  }
+  return e;
+}
+
+void LayerBonds::add_forces(const Positions& x, Positions& f) const {
+  for (std::size_t b = 0; b < bonds_.size(); ++b) {
+    if (!intact_[b])
+      continue;
+    const int i = bonds_[b][0], j = bonds_[b][1];
+    const Eigen::Vector3d d = x.col(j) - x.col(i);
+    const double l = d.norm();
+    if (l <= 0.0)
+      continue; // coincident particles: direction undefined, energy k L^2/2 has no gradient
+    // f_j = -k (l - L) d/l, f_i = -f_j
+    const Eigen::Vector3d fj = (-k_[b] * (l - rest_[b]) / l) * d;
+    f.col(j) += fj;
+    f.col(i) -= fj;
+  }
+}
+
+double LayerBonds::stiffness_bound(const Positions& x) const {
+  double bound = 0.0;
+  for (std::size_t b = 0; b < bonds_.size(); ++b) {
+    if (!intact_[b])
+      continue;
+    const double l = (x.col(bonds_[b][1]) - x.col(bonds_[b][0])).norm();
+    const double g = l > 0.0 ? std::abs(1.0 - rest_[b] / l) : 1.0;
+    bound = std::max(bound, 2.0 * k_[b] * std::max(1.0, g));
+  }
+  return bound;
+}
+
+void LayerBonds::add_hessian(const Positions& x, Triplets& hessian) const {
+  // H_jj = k e e^T + k (1 - L/l)(I - e e^T); H_ii = H_jj; H_ij = H_ji = -H_jj.
+  for (std::size_t b = 0; b < bonds_.size(); ++b) {
+    if (!intact_[b])
+      continue;
+    const int i = bonds_[b][0], j = bonds_[b][1];
+    const Eigen::Vector3d d = x.col(j) - x.col(i);
+    const double l = d.norm();
+    if (l <= 0.0)
+      continue;
+    const Eigen::Vector3d e = d / l;
+    const Eigen::Matrix3d P = e * e.transpose();
+    const Eigen::Matrix3d K =
+        k_[b] * P + k_[b] * (1.0 - rest_[b] / l) * (Eigen::Matrix3d::Identity() - P);
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) {
+        const double v = K(r, c);
+        hessian.emplace_back(3 * i + r, 3 * i + c, v);
+        hessian.emplace_back(3 * j + r, 3 * j + c, v);
+        hessian.emplace_back(3 * i + r, 3 * j + c, -v);
+        hessian.emplace_back(3 * j + r, 3 * i + c, -v);
+      }
+  }
+}
+
+void LayerBonds::add_virial(const Positions& x, const Eigen::VectorXd& weight,
+                            Eigen::Matrix3d& virial) const {
+  for (std::size_t b = 0; b < bonds_.size(); ++b) {
+    if (!intact_[b])
+      continue;
+    const int i = bonds_[b][0], j = bonds_[b][1];
+    const Eigen::Vector3d d = x.col(j) - x.col(i);
+    const double l = d.norm();
+    if (l <= 0.0)
+      continue;
+    const Eigen::Vector3d fj = (-k_[b] * (l - rest_[b]) / l) * d;
+    // sum_{i in e} (x_i - c) (x) f_i = (d/2) (x) f_j + (-d/2) (x) (-f_j) = d (x) f_j
+    const double w = 0.5 * (weight[i] + weight[j]);
+    virial += w * d * fj.transpose();
+  }
+}
+
+std::optional<std::string> LayerBonds::check(const Positions& x) const {
+  for (std::size_t b = 0; b < bonds_.size(); ++b) {
+    if (!intact_[b])
+      continue;
+    const double s = extension(x, b);
+    if (!std::isfinite(s)) {
+      std::ostringstream m;
+      m << "layer_bonds: bond " << b << " (particles " << bonds_[b][0] << ", " << bonds_[b][1]
+        << ") has a non-finite length";
+      return m.str();
+    }
+  }
+  return std::nullopt;
+}
+
+int LayerBonds::break_bonds(const Positions& x, long step) {
+  int n = 0;
+  for (std::size_t b = 0; b < bonds_.size(); ++b) {
+    if (!intact_[b])
+      continue;
+    const double s = extension(x, b);
+    if (s > l_crit_[b]) {
+      intact_[b] = 0;
+      broken_energy_[b] = 0.5 * k_[b] * s * s;
+      broken_step_[b] = step;
+      total_broken_energy_ += broken_energy_[b];
+      ++n_broken_;
+      ++n;
+    }
+  }
+  return n;
+}
+
+std::vector<Bond> LayerBonds::intact_pairs() const {
+  std::vector<Bond> out;
+  out.reserve(bonds_.size() - n_broken_);
+  for (std::size_t b = 0; b < bonds_.size(); ++b)
+    if (intact_[b])
+      out.push_back(bonds_[b]);
+  return out;
+}
+
+} // namespace mesowall::dpd
