@@ -81,6 +81,24 @@ FlatWall assemble_flat_wall(FlatMatrix matrix, FibreLattice fibres, const std::v
       for (int c = 0; c < 3; ++c)
         if (loc.bary[c] != 0.0)
           x += loc.bary[c] * matrix.X[static_cast<std::size_t>(tri[c])];
+      // Exact where the weighted vertices share a coordinate (edges, end planes).
+      for (int d = 0; d < 3; ++d) {
+        double common = 0.0;
+        bool same = true, first = true;
+        for (int c = 0; c < 3; ++c) {
+          if (loc.bary[c] == 0.0)
+            continue;
+          const double v = matrix.X[static_cast<std::size_t>(tri[c])][d];
+          if (first) {
+            common = v;
+            first = false;
+          } else if (v != common) {
+            same = false;
+          }
+        }
+        if (same)
+          x[d] = common;
+      }
       mesh.X0.col(p) = x;
       mesh.kind[static_cast<std::size_t>(p)] = ParticleKind::fibre;
       topo.bindings.push_back(Binding{p, loc.triangle, loc.bary});

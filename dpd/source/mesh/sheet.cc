@@ -30,7 +30,9 @@ SheetLattice sheet_lattice(const GeometryConfig& g) {
   const int nx0 = std::max(1, static_cast<int>(std::lround(g.width / g.l0)));
   const double a0 = g.l0;
   const double s0 = a0 * std::sqrt(3.0) / 2.0;
-  const int ny0 = std::max(1, static_cast<int>(std::lround(g.length / s0)));
+  // An even number of row spacings keeps the lattice mirror-symmetric about y = L/2 (rows 0 and
+  // n_y of the same kind).
+  const int ny0 = 2 * std::max(1, static_cast<int>(std::lround(0.5 * g.length / s0)));
   SheetLattice s;
   s.n_x = nx0 * f;
   s.n_rows = ny0 * f + 1;
@@ -51,12 +53,14 @@ SheetFibres sheet_fibres(const GeometryConfig& g, const FibreConfig& fc) {
   const SheetLattice s = sheet_lattice(g);
   const double cos_a = std::cos(fc.alpha_deg * pi / 180.0);
   const double requested = fc.l0 > 0.0 ? fc.l0 : g.l0;
-  // Whole rows of diamond vertices fill the length exactly; side closest to the request.
-  const double x = s.length / (requested * cos_a);
+  // Whole rows of diamond vertices fill the length exactly, an even number of row spacings (so
+  // that the lattice is mirror-symmetric about x = W/2 and y = L/2); side closest to the request.
+  const double x = 0.5 * s.length / (requested * cos_a);
   int best = std::max(1, static_cast<int>(std::floor(x)));
-  if (std::abs(s.length / ((best + 1) * cos_a) - requested) <
-      std::abs(s.length / (best * cos_a) - requested))
+  if (std::abs(s.length / (2 * (best + 1) * cos_a) - requested) <
+      std::abs(s.length / (2 * best * cos_a) - requested))
     ++best;
+  best *= 2;
   const int f = 1 << g.refinement;
   out.n_rows = best * f + 1;
   out.side = s.length / (best * cos_a) / f;

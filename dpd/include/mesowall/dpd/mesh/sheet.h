@@ -12,7 +12,7 @@ namespace mesowall::dpd::mesh {
 /// The matrix lattice a sheet geometry resolves to.
 struct SheetLattice {
   int n_x = 0;         ///< edge lengths across the width: round(width / l0) at level 0, x 2^r
-  int n_rows = 0;      ///< rows along y (n_y spacings + 1)
+  int n_rows = 0;      ///< rows along y: n_y + 1, n_y = round(length / s) rounded to even
   double a = 0.0;      ///< row spacing of particles along x = l0 / 2^r (mm)
   double s = 0.0;      ///< row spacing along y, a √3/2 (mm)
   double width = 0.0;  ///< actual width n_x a (mm)
@@ -21,7 +21,7 @@ struct SheetLattice {
 
 /// The fibre lattice a sheet resolves to.
 struct SheetFibres {
-  int n_rows = 0;    ///< rows of diamond vertices (whole rows fill the length exactly)
+  int n_rows = 0;    ///< rows of diamond vertices: an even number of spacings fills the length
   double side = 0.0; ///< diamond side (mm)
 };
 
