@@ -9,6 +9,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
+#include <stdexcept>
 
 using namespace mesowall::continuum;
 
@@ -31,7 +33,38 @@ class NeoHookeLaw : public MembraneLaw {
   }
   double thickness(double l1, double l2) const override { return H / (l1 * l2); }
 };
+/// Neo-Hooke with a finite range (like a WLC network near l_max): beyond l1 = 1.35 it throws
+/// std::overflow_error or returns +inf tensions.
+class LimitedLaw : public NeoHookeLaw {
+ public:
+  explicit LimitedLaw(bool throws)
+      : throws_(throws) {}
+  Eigen::Vector2d tensions(double l1, double l2) const override {
+    if (l1 > 1.35) {
+      if (throws_)
+        throw std::overflow_error("LimitedLaw: l1 beyond 1.35");
+      return Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity());
+    }
+    return NeoHookeLaw::tensions(l1, l2);
+  }
+
+ private:
+  bool throws_;
+};
 } // namespace
+
+TEST(MembraneTube, LawsThatThrowOrDivergeBeyondTheirRangeStillSolve) {
+  const double lt = 1.3, h = H / std::sqrt(lt);
+  const double P = mu * (lt * lt - 1.0 / lt) * h / (R * lt - 0.5 * h);
+  for (bool throws : {true, false}) {
+    const LimitedLaw law(throws);
+    const TubeState s = solve_tube_open(law, R, H, P);
+    EXPECT_NEAR(s.lambda_theta, lt, 1e-11) << throws;
+    EXPECT_NEAR(s.lambda_z, 1.0 / std::sqrt(lt), 1e-11) << throws;
+  }
+  // A pressure whose equilibrium lies beyond the range is an error, not a wrong answer.
+  EXPECT_THROW(solve_tube_open(LimitedLaw(true), R, H, 0.75), std::runtime_error);
+}
 
 TEST(MembraneTube, NeoHookeOpenEndsMatchesClosedForm) {
   // σzz = 0 ⇒ λz = λθ^{-1/2}; σθθ h = μ(λθ² − 1/λθ) H λθ^{-1/2} = P (R λθ − h/2).

@@ -28,7 +28,7 @@ double solve_increasing(const std::function<double(double)>& g, double x0, const
         throw std::runtime_error(os.str());
       }
       return v;
-    } catch (const FibreOverflowError&) {
+    } catch (const std::overflow_error&) {
       return overflow_sign * huge;
     }
   };
@@ -46,13 +46,19 @@ double solve_increasing(const std::function<double(double)>& g, double x0, const
   try {
     ++n_eval;
     fa = g(a); // an overflow at the start point has no known direction: rethrown
-  } catch (const FibreOverflowError&) {
+  } catch (const std::overflow_error&) {
     if (n_evaluations)
       *n_evaluations += n_eval;
     throw;
   }
   if (std::isnan(fa))
     throw std::runtime_error(what + ": residual is NaN at the start point");
+  if (std::isinf(fa)) {
+    // Beyond the law's range at the start point: the caller's trial state is out of range.
+    if (n_evaluations)
+      *n_evaluations += n_eval;
+    throw std::overflow_error(what + ": residual is infinite at the start point");
+  }
   if (fa == 0.0)
     return finish(a);
   const double dir = fa < 0.0 ? 1.0 : -1.0; // walk up while g < 0

@@ -14,7 +14,9 @@
 namespace mesowall::continuum {
 
 /// In-plane response of a membrane under a homogeneous in-plane stretch (l1, l2) (principal,
-/// no shear). Tubes: l1 = λθ, l2 = λz; sheets: l1 = λx, l2 = λy.
+/// no shear). Tubes: l1 = λθ, l2 = λz; sheets: l1 = λx, l2 = λy. A law may throw
+/// std::overflow_error (or return +inf) for stretches beyond its range (fibre exponent, WLC
+/// l_max): the solvers then treat that trial state as "past the root" and step back.
 class MembraneLaw {
  public:
   virtual ~MembraneLaw() = default;

@@ -21,9 +21,13 @@ struct RootOptions {
 /// Root x of g on (x_min, x_max) for g increasing near its first root as seen from x0: walks from
 /// x0 in the direction in which g changes sign (up if g(x0) < 0, down if g(x0) > 0) with
 /// geometrically growing steps until the sign changes, then refines with Brent's method to
-/// |Δx| ≤ x_tol_rel |x|. A FibreOverflowError thrown by g counts as "beyond the root" in the walk
-/// direction. Throws std::runtime_error naming `what` if no sign change is found. `n_evaluations`
-/// (if given) is increased by the number of calls of g.
+/// |Δx| ≤ x_tol_rel |x|. A std::overflow_error thrown by g (FibreOverflowError, or a law's own
+/// "beyond its range" error) and an infinite value count as "beyond the root" in the walk
+/// direction; converging onto such a jump instead of a root throws. At x0 itself (no known
+/// direction) an overflow or infinite value is (re)thrown as std::overflow_error, so that an outer
+/// solve treats its trial state as out of range. Throws std::runtime_error
+/// naming `what` if no sign change is found. `n_evaluations` (if given) is increased by the number
+/// of calls of g.
 double solve_increasing(const std::function<double(double)>& g, double x0, const std::string& what,
                         const RootOptions& options = RootOptions(), int* n_evaluations = nullptr);
 
