@@ -1,6 +1,8 @@
 // Sheet meshes (paper table 2): counts, straight edges and groups, α = 30° coincidence, diamond
 // geometry, bindings, orientation, Euler characteristic, refinement, generation time.
+#include <mesowall/dpd/mesh/paper_meshes.h>
 #include <mesowall/dpd/mesh/sheet.h>
+#include <mesowall/dpd/mesh/tube.h>
 
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
@@ -262,4 +264,19 @@ TEST(MeshSheet, RefinementQuadruplesTheParticles) {
     prev_m = w.mesh.n_matrix_particles();
     prev_f = w.mesh.n_fibre_particles();
   }
+}
+
+TEST(MeshSheet, PaperMeshReportListsAllTables) {
+  const std::string report = paper_mesh_report();
+  std::printf("%s", report.c_str());
+  for (const auto& m : paper_meshes())
+    EXPECT_NE(report.find(m.name), std::string::npos);
+  // The recommended table-2 sizes are the actual sizes of the lattice (no rounding left).
+  for (const auto& m : paper_meshes())
+    if (m.geometry.kind == GeometryConfig::Kind::sheet) {
+      EXPECT_NEAR(sheet_lattice(m.geometry).width, m.geometry.width, 1e-3);
+      EXPECT_NEAR(sheet_lattice(m.geometry).length, m.geometry.length, 1e-3);
+    } else {
+      EXPECT_NEAR(tube_lattice(m.geometry).length, m.geometry.length, 1e-3);
+    }
 }
