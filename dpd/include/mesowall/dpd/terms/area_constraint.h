@@ -1,0 +1,45 @@
+#pragma once
+/// @file area_constraint.h
+/// @brief Per-triangle area constraint of the wlc_pow matrix, eq. 2.10.
+
+#include <mesowall/dpd/force_term.h>
+#include <mesowall/dpd/wall_mesh.h>
+
+#include <array>
+#include <vector>
+
+namespace mesowall::dpd {
+
+/// \f[ U_{area} = \sum_t \frac{k_a h_t (A_t - A_{0t})^2}{2 A_{0t}} \qquad (2.10) \f]
+/// with \f$ h_t = h_{t0} A_{0t}/A_t \f$ the current triangle thickness, evaluated and frozen in
+/// update_coefficients() (initially \f$ h_{t0} \f$), so that forces are exactly -grad U between
+/// updates. k_a in kPa; the small-strain area modulus it adds is k_a h.
+class AreaConstraint : public ForceTerm {
+ public:
+  /// Reference areas from mesh.X0, h_t from mesh.triangle_h0.
+  AreaConstraint(const WallMesh& mesh, double k_a);
+
+  std::string name() const override { return "area_constraint"; }
+  /// h_t = h_t0 A_0t / A_t at particles.x.
+  void update_coefficients(const Particles& particles) override;
+  double energy(const Positions& x) const override;
+  void add_forces(const Positions& x, Positions& f) const override;
+  double stiffness_bound(const Positions& x) const override;
+  bool has_hessian() const override { return true; }
+  void add_hessian(const Positions& x, Triplets& hessian) const override;
+  bool has_virial() const override { return true; }
+  void add_virial(const Positions& x, const Eigen::VectorXd& weight,
+                  Eigen::Matrix3d& virial) const override;
+  std::optional<std::string> check(const Positions& x) const override;
+
+  /// Frozen thickness h_t of triangle t (mm).
+  double thickness(std::size_t t) const { return h_[t]; }
+
+ private:
+  std::vector<std::array<int, 3>> tri_;
+  std::vector<double> a0_, h0_, h_; ///< reference area, reference and frozen thickness
+  double k_a_;
+  mutable std::vector<double> scratch_;
+};
+
+} // namespace mesowall::dpd

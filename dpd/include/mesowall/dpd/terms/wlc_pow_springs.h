@@ -1,0 +1,70 @@
+#pragma once
+/// @file wlc_pow_springs.h
+/// @brief The paper's matrix springs: WLC + POW (eqs. 2.7-2.9), stress-free rest lengths.
+
+#include <mesowall/dpd/force_term.h>
+#include <mesowall/dpd/wall_mesh.h>
+
+#include <array>
+#include <vector>
+
+namespace mesowall::dpd {
+
+/// One spring per topology.matrix_edges entry, \f$ l_{max} = r\,l_0 \f$, \f$ x = l/l_{max} \f$,
+/// \f$ x_0 = 1/r \f$ (r = l_max_ratio), \f$ a = k_BT/p \f$:
+/// \f[ U_{WLC} = \frac{a\, l_{max}}{4}\frac{3x^2 - 2x^3}{1-x} \quad (2.7),\qquad
+///     U_{POW} = \frac{k_p}{(m-1)l^{m-1}}\ (m \ne 1),\quad -k_p \ln l\ (m = 1) \quad (2.8), \f]
+/// \f$ \partial_l U = a\,w(x) - k_p/l^m \f$, \f$ w(x) = \frac{1}{4(1-x)^2} - \frac14 + x \f$.
+/// Zero force at each spring's own l0 gives \f$ k_p = a\,w(x_0)\,l_0^m \f$, and eq. 2.9,
+/// \f[ h\mu_0 = \frac{\sqrt3\,a}{4 l_{max} x_0}\Big(\frac{x_0}{2(1-x_0)^3} - \frac{1}{4(1-x_0)^2}
+///     + \frac14\Big) + \frac{\sqrt3 k_p (m+1)}{4 l_0^{m+1}}, \f]
+/// gives a; h = mean thickness of the two end particles (Particles::thickness), recomputed by
+/// update_coefficients() and frozen in between (initially from the mesh's h0).
+///
+/// Guard x -> 1: for \f$ x > x_g = 1 - \epsilon \f$ (guard_x(), 0.99) the WLC force is continued
+/// linearly (energy quadratically, C2 at x_g), so forces stay finite for any length; check()
+/// reports every spring with x >= x_g (where the continuation replaces eq. 2.7).
+class WlcPowSprings : public ForceTerm {
+ public:
+  /// x beyond which the WLC law is continued linearly and check() complains.
+  static constexpr double guard_x() { return 0.99; }
+
+  /// mu0 in kPa, l_max_ratio = l_max / l0 > 1, m > 0 (m == 1: logarithmic POW).
+  WlcPowSprings(const WallMesh& mesh, double mu0, double l_max_ratio, double m);
+
+  std::string name() const override { return "wlc_pow_springs"; }
+  /// a = kBT/p and k_p of every spring from particles.thickness (eq. 2.9).
+  void update_coefficients(const Particles& particles) override;
+  double energy(const Positions& x) const override;
+  void add_forces(const Positions& x, Positions& f) const override;
+  double stiffness_bound(const Positions& x) const override;
+  bool has_hessian() const override { return true; }
+  void add_hessian(const Positions& x, Triplets& hessian) const override;
+  bool has_virial() const override { return true; }
+  void add_virial(const Positions& x, const Eigen::VectorXd& weight,
+                  Eigen::Matrix3d& virial) const override;
+  std::optional<std::string> check(const Positions& x) const override;
+
+  /// Number of springs.
+  std::size_t n_springs() const { return springs_.size(); }
+  /// Particles of spring s.
+  const std::array<int, 2>& spring(std::size_t s) const { return springs_[s]; }
+  /// Rest length l0 of spring s (mm).
+  double rest_length(std::size_t s) const { return l0_[s]; }
+  /// Frozen kBT/p of spring s (mN).
+  double kbt_over_p(std::size_t s) const { return a_[s]; }
+  /// Frozen k_p of spring s (mN mm^m).
+  double k_p(std::size_t s) const { return kp_[s]; }
+  /// Energy, dU/dl and d2U/dl2 of spring s at length l (frozen coefficients).
+  void spring_law(std::size_t s, double l, double& u, double& d1, double& d2) const;
+
+ private:
+  void set_coefficients(std::size_t s, double h);
+  std::vector<std::array<int, 2>> springs_;
+  std::vector<double> l0_, lmax_, a_, kp_, u0_; ///< u0_: energy at l0 (offset)
+  double mu0_, ratio_, m_;
+  double w0_, coef_; ///< w(x0) and 4/(sqrt3 [B(x0) + (m+1) w(x0)])
+  mutable std::vector<double> scratch_;
+};
+
+} // namespace mesowall::dpd

@@ -1,0 +1,134 @@
+#include <mesowall/dpd/terms/area_constraint.h>
+#include <mesowall/dpd/terms/term_geometry.h>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace mesowall::dpd {
+
+using Eigen::Vector3d;
+
+AreaConstraint::AreaConstraint(const WallMesh& mesh, double k_a)
+    : k_a_(k_a) {
+  const auto& tris = mesh.topology.triangles;
+  if (mesh.triangle_h0.size() != static_cast<Eigen::Index>(tris.size()))
+    throw std::runtime_error("AreaConstraint: triangle_h0 size does not match the triangles");
+  const Eigen::Index n = mesh.X0.cols();
+  for (std::size_t t = 0; t < tris.size(); ++t) {
+    const auto& v = tris[t];
+    for (int a = 0; a < 3; ++a)
+      if (v[a] < 0 || v[a] >= n)
+        throw std::runtime_error("AreaConstraint: triangle " + std::to_string(t) +
+                                 " has an invalid particle index");
+    const double a0 =
+        0.5 *
+        (mesh.X0.col(v[1]) - mesh.X0.col(v[0])).cross(mesh.X0.col(v[2]) - mesh.X0.col(v[0])).norm();
+    if (!(a0 > 0.0))
+      throw std::runtime_error("AreaConstraint: triangle " + std::to_string(t) +
+                               " has zero reference area");
+    tri_.push_back(v);
+    a0_.push_back(a0);
+    h0_.push_back(mesh.triangle_h0[static_cast<Eigen::Index>(t)]);
+  }
+  h_ = h0_;
+  scratch_.assign(static_cast<std::size_t>(n), 0.0);
+}
+
+void AreaConstraint::update_coefficients(const Particles& particles) {
+  const Positions& x = particles.x;
+  for (std::size_t t = 0; t < tri_.size(); ++t) {
+    const auto& v = tri_[t];
+    const double a = 0.5 * (x.col(v[1]) - x.col(v[0])).cross(x.col(v[2]) - x.col(v[0])).norm();
+    h_[t] = a > 0.0 ? h0_[t] * a0_[t] / a : h0_[t];
+  }
+}
+
+double AreaConstraint::energy(const Positions& x) const {
+  double e = 0.0;
+  for (std::size_t t = 0; t < tri_.size(); ++t) {
+    const auto& v = tri_[t];
+    const double a = 0.5 * (x.col(v[1]) - x.col(v[0])).cross(x.col(v[2]) - x.col(v[0])).norm();
+    const double da = a - a0_[t];
+    e += 0.5 * k_a_ * h_[t] * da * da / a0_[t];
+  }
+  return e;
+}
+
+void AreaConstraint::add_forces(const Positions& x, Positions& f) const {
+  Vector3d g[3];
+  for (std::size_t t = 0; t < tri_.size(); ++t) {
+    const auto& v = tri_[t];
+    const double a = terms::triangle_area_gradient(x.col(v[0]), x.col(v[1]), x.col(v[2]), g);
+    const double dua = k_a_ * h_[t] * (a - a0_[t]) / a0_[t];
+    for (int k = 0; k < 3; ++k)
+      f.col(v[k]) -= dua * g[k];
+  }
+}
+
+double AreaConstraint::stiffness_bound(const Positions& x) const {
+  std::fill(scratch_.begin(), scratch_.end(), 0.0);
+  for (std::size_t t = 0; t < tri_.size(); ++t) {
+    const auto& v = tri_[t];
+    const Vector3d p[3] = {x.col(v[0]), x.col(v[1]), x.col(v[2])};
+    const double a = 0.5 * (p[1] - p[0]).cross(p[2] - p[0]).norm();
+    const double d2 = std::abs(k_a_ * h_[t] / a0_[t]);
+    const double d1 = std::abs(k_a_ * h_[t] * (a - a0_[t]) / a0_[t]);
+    for (int k = 0; k < 3; ++k) {
+      const double e2 = (p[(k + 2) % 3] - p[(k + 1) % 3]).squaredNorm();
+      scratch_[static_cast<std::size_t>(v[k])] += 0.25 * e2 * (d2 + (a > 0.0 ? d1 / a : 0.0));
+    }
+  }
+  return scratch_.empty() ? 0.0 : *std::max_element(scratch_.begin(), scratch_.end());
+}
+
+void AreaConstraint::add_hessian(const Positions& x, Triplets& hessian) const {
+  hessian.reserve(hessian.size() + 81 * tri_.size());
+  Eigen::Matrix<double, 9, 9> ha;
+  Eigen::Matrix<double, 9, 1> ga;
+  Vector3d g[3];
+  for (std::size_t t = 0; t < tri_.size(); ++t) {
+    const int v[3] = {tri_[t][0], tri_[t][1], tri_[t][2]};
+    const Vector3d p[3] = {x.col(v[0]), x.col(v[1]), x.col(v[2])};
+    const double a = terms::triangle_area_gradient(p[0], p[1], p[2], g);
+    terms::triangle_area_hessian(p, ha);
+    for (int k = 0; k < 3; ++k)
+      ga.segment<3>(3 * k) = g[k];
+    const double d2 = k_a_ * h_[t] / a0_[t];
+    const double d1 = d2 * (a - a0_[t]);
+    const Eigen::Matrix<double, 9, 9> m = d2 * ga * ga.transpose() + d1 * ha;
+    terms::push_triangle_matrix(hessian, v, m);
+  }
+}
+
+void AreaConstraint::add_virial(const Positions& x, const Eigen::VectorXd& weight,
+                                Eigen::Matrix3d& virial) const {
+  Vector3d g[3];
+  for (std::size_t t = 0; t < tri_.size(); ++t) {
+    const auto& v = tri_[t];
+    const Vector3d p[3] = {x.col(v[0]), x.col(v[1]), x.col(v[2])};
+    const double a = terms::triangle_area_gradient(p[0], p[1], p[2], g);
+    const double w = (weight[v[0]] + weight[v[1]] + weight[v[2]]) / 3.0;
+    const double dua = k_a_ * h_[t] * (a - a0_[t]) / a0_[t];
+    const Vector3d c = (p[0] + p[1] + p[2]) / 3.0;
+    for (int k = 0; k < 3; ++k)
+      virial -= (w * dua) * (p[k] - c) * g[k].transpose();
+  }
+}
+
+std::optional<std::string> AreaConstraint::check(const Positions& x) const {
+  for (std::size_t t = 0; t < tri_.size(); ++t) {
+    const auto& v = tri_[t];
+    const double a = 0.5 * (x.col(v[1]) - x.col(v[0])).cross(x.col(v[2]) - x.col(v[0])).norm();
+    if (!(a > 1e-12 * a0_[t]) || !std::isfinite(a)) {
+      std::ostringstream s;
+      s << "area_constraint: triangle " << t << " (particles " << v[0] << ", " << v[1] << ", "
+        << v[2] << ") collapsed or non-finite: area " << a << " of reference " << a0_[t];
+      return s.str();
+    }
+  }
+  return std::nullopt;
+}
+
+} // namespace mesowall::dpd

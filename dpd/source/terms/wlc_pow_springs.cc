@@ -1,0 +1,205 @@
+#include <mesowall/dpd/terms/term_geometry.h>
+#include <mesowall/dpd/terms/wlc_pow_springs.h>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace mesowall::dpd {
+
+using Eigen::Vector3d;
+
+namespace {
+
+inline double w_of(double x) {
+  return 0.25 / ((1.0 - x) * (1.0 - x)) - 0.25 + x;
+}
+inline double dw_of(double x) {
+  return 0.5 / ((1.0 - x) * (1.0 - x) * (1.0 - x)) + 1.0;
+}
+/// U_WLC / (a l_max) as a function of x.
+inline double uw_of(double x) {
+  return 0.25 * (3.0 * x * x - 2.0 * x * x * x) / (1.0 - x);
+}
+
+/// u, dU/dl, d2U/dl2 of one spring.
+inline void law(double l, double lmax, double a, double kp, double m, double& u, double& d1,
+                double& d2) {
+  constexpr double xg = WlcPowSprings::guard_x();
+  const double x = l / lmax;
+  if (x <= xg) {
+    u = a * lmax * uw_of(x);
+    d1 = a * w_of(x);
+    d2 = a * dw_of(x) / lmax;
+  } else {
+    static const double wg = w_of(xg), dwg = dw_of(xg), ug = uw_of(xg);
+    const double dx = x - xg;
+    u = a * lmax * (ug + wg * dx + 0.5 * dwg * dx * dx);
+    d1 = a * (wg + dwg * dx);
+    d2 = a * dwg / lmax;
+  }
+  if (m == 1.0) {
+    u -= kp * std::log(l);
+    d1 -= kp / l;
+    d2 += kp / (l * l);
+  } else if (m == 2.0) {
+    const double il = 1.0 / l;
+    u += kp * il;
+    d1 -= kp * il * il;
+    d2 += 2.0 * kp * il * il * il;
+  } else {
+    const double lm = std::pow(l, -m); // l^-m
+    u += kp * lm * l / (m - 1.0);
+    d1 -= kp * lm;
+    d2 += m * kp * lm / l;
+  }
+}
+
+} // namespace
+
+WlcPowSprings::WlcPowSprings(const WallMesh& mesh, double mu0, double l_max_ratio, double m)
+    : mu0_(mu0)
+    , ratio_(l_max_ratio)
+    , m_(m) {
+  if (!(l_max_ratio > 1.0))
+    throw std::runtime_error("WlcPowSprings: l_max_ratio must be > 1, got " +
+                             std::to_string(l_max_ratio));
+  if (!(m > 0.0))
+    throw std::runtime_error("WlcPowSprings: POW exponent m must be > 0, got " + std::to_string(m));
+  const double x0 = 1.0 / l_max_ratio;
+  if (x0 >= guard_x())
+    throw std::runtime_error("WlcPowSprings: x0 = l0/l_max beyond the guard");
+  w0_ = w_of(x0);
+  const double b = x0 / (2.0 * std::pow(1.0 - x0, 3)) - 0.25 / ((1.0 - x0) * (1.0 - x0)) + 0.25;
+  coef_ = 4.0 / (std::sqrt(3.0) * (b + (m + 1.0) * w0_));
+  const Eigen::Index n = mesh.X0.cols();
+  for (std::size_t s = 0; s < mesh.topology.matrix_edges.size(); ++s) {
+    const auto& e = mesh.topology.matrix_edges[s];
+    if (e[0] < 0 || e[0] >= n || e[1] < 0 || e[1] >= n || e[0] == e[1])
+      throw std::runtime_error("WlcPowSprings: matrix edge " + std::to_string(s) +
+                               " has invalid particles");
+    const double l0 = (mesh.X0.col(e[0]) - mesh.X0.col(e[1])).norm();
+    if (!(l0 > 0.0))
+      throw std::runtime_error("WlcPowSprings: matrix edge " + std::to_string(s) +
+                               " has zero rest length");
+    springs_.push_back({e[0], e[1]});
+    l0_.push_back(l0);
+    lmax_.push_back(l_max_ratio * l0);
+  }
+  a_.assign(springs_.size(), 0.0);
+  kp_.assign(springs_.size(), 0.0);
+  u0_.assign(springs_.size(), 0.0);
+  for (std::size_t s = 0; s < springs_.size(); ++s)
+    set_coefficients(s, 0.5 * (mesh.h0[springs_[s][0]] + mesh.h0[springs_[s][1]]));
+  scratch_.assign(static_cast<std::size_t>(n), 0.0);
+}
+
+void WlcPowSprings::set_coefficients(std::size_t s, double h) {
+  // eq. 2.9 with k_p = a w(x0) l0^m:  h mu0 = sqrt3 a/(4 l0) [B(x0) + (m+1) w(x0)]
+  a_[s] = h * mu0_ * l0_[s] * coef_;
+  kp_[s] = a_[s] * w0_ * std::pow(l0_[s], m_);
+  double d1, d2;
+  law(l0_[s], lmax_[s], a_[s], kp_[s], m_, u0_[s], d1, d2);
+}
+
+void WlcPowSprings::update_coefficients(const Particles& particles) {
+  if (particles.thickness.size() < static_cast<Eigen::Index>(scratch_.size()))
+    throw std::runtime_error("WlcPowSprings::update_coefficients: particles.thickness has " +
+                             std::to_string(particles.thickness.size()) + " entries for " +
+                             std::to_string(scratch_.size()) + " particles");
+  for (std::size_t s = 0; s < springs_.size(); ++s)
+    set_coefficients(
+        s, 0.5 * (particles.thickness[springs_[s][0]] + particles.thickness[springs_[s][1]]));
+}
+
+void WlcPowSprings::spring_law(std::size_t s, double l, double& u, double& d1, double& d2) const {
+  law(l, lmax_[s], a_[s], kp_[s], m_, u, d1, d2);
+}
+
+double WlcPowSprings::energy(const Positions& x) const {
+  double e = 0.0, u, d1, d2;
+  for (std::size_t s = 0; s < springs_.size(); ++s) {
+    const double l = (x.col(springs_[s][0]) - x.col(springs_[s][1])).norm();
+    law(l, lmax_[s], a_[s], kp_[s], m_, u, d1, d2);
+    e += u - u0_[s]; // energy relative to the spring's rest state
+  }
+  return e;
+}
+
+void WlcPowSprings::add_forces(const Positions& x, Positions& f) const {
+  double u, d1, d2;
+  for (std::size_t s = 0; s < springs_.size(); ++s) {
+    const int i = springs_[s][0], j = springs_[s][1];
+    const Vector3d d = x.col(i) - x.col(j);
+    const double l = d.norm();
+    law(l, lmax_[s], a_[s], kp_[s], m_, u, d1, d2);
+    const Vector3d fi = (-d1 / l) * d;
+    f.col(i) += fi;
+    f.col(j) -= fi;
+  }
+}
+
+double WlcPowSprings::stiffness_bound(const Positions& x) const {
+  std::fill(scratch_.begin(), scratch_.end(), 0.0);
+  double u, d1, d2;
+  for (std::size_t s = 0; s < springs_.size(); ++s) {
+    const int i = springs_[s][0], j = springs_[s][1];
+    const double l = (x.col(i) - x.col(j)).norm();
+    law(l, lmax_[s], a_[s], kp_[s], m_, u, d1, d2);
+    const double k = std::max(std::abs(d2), std::abs(d1) / l);
+    scratch_[static_cast<std::size_t>(i)] += k;
+    scratch_[static_cast<std::size_t>(j)] += k;
+  }
+  return scratch_.empty() ? 0.0 : *std::max_element(scratch_.begin(), scratch_.end());
+}
+
+void WlcPowSprings::add_hessian(const Positions& x, Triplets& hessian) const {
+  hessian.reserve(hessian.size() + 36 * springs_.size());
+  double u, d1, d2;
+  for (std::size_t s = 0; s < springs_.size(); ++s) {
+    const int i = springs_[s][0], j = springs_[s][1];
+    const Vector3d d = x.col(i) - x.col(j);
+    const double l = d.norm();
+    law(l, lmax_[s], a_[s], kp_[s], m_, u, d1, d2);
+    terms::push_pair_hessian(hessian, i, j, d / l, d2, d1 / l);
+  }
+}
+
+void WlcPowSprings::add_virial(const Positions& x, const Eigen::VectorXd& weight,
+                               Eigen::Matrix3d& virial) const {
+  double u, d1, d2;
+  for (std::size_t s = 0; s < springs_.size(); ++s) {
+    const int i = springs_[s][0], j = springs_[s][1];
+    const Vector3d d = x.col(i) - x.col(j);
+    const double l = d.norm();
+    law(l, lmax_[s], a_[s], kp_[s], m_, u, d1, d2);
+    virial -= (0.5 * (weight[i] + weight[j]) * d1 / l) * d * d.transpose();
+  }
+}
+
+std::optional<std::string> WlcPowSprings::check(const Positions& x) const {
+  std::size_t n_bad = 0, worst_s = 0;
+  double worst = 0.0;
+  for (std::size_t s = 0; s < springs_.size(); ++s) {
+    const double l = (x.col(springs_[s][0]) - x.col(springs_[s][1])).norm();
+    const double xr = l / lmax_[s];
+    if (!std::isfinite(xr) || xr >= guard_x() || !(l > 0.0)) {
+      if (n_bad == 0 || !(xr <= worst)) {
+        worst_s = s;
+        worst = xr;
+      }
+      ++n_bad;
+    }
+  }
+  if (n_bad == 0)
+    return std::nullopt;
+  std::ostringstream o;
+  o << "wlc_pow_springs: " << n_bad << " spring(s) at x = l/l_max >= " << guard_x()
+    << " (linear continuation of the WLC force active) or degenerate; worst spring " << worst_s
+    << " (particles " << springs_[worst_s][0] << ", " << springs_[worst_s][1]
+    << ") at x = " << worst << ", l/l0 = " << worst * ratio_;
+  return o.str();
+}
+
+} // namespace mesowall::dpd
