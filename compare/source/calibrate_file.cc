@@ -131,6 +131,18 @@ void write_calibrated_case_file(const Case& c, const CalibrationResult& r,
     throw std::runtime_error("cannot rename " + tmp + " to " + path);
 }
 
+void write_calibration_csv(const CalibrationResult& r, const std::string& path) {
+  Table t;
+  t.columns = {"k_a_initial", "l_max_ratio_initial", "k_a",
+               "l_max_ratio", "error_initial",       "error_calibrated",
+               "rms_initial", "rms_calibrated",      "n_evaluations",
+               "wall_s"};
+  t.add_row({r.k_a_initial, r.l_max_ratio_initial, r.k_a, r.l_max_ratio, r.error_initial,
+             r.error_calibrated, r.rms_initial, r.rms_calibrated,
+             static_cast<double>(r.n_evaluations), r.wall_seconds});
+  t.write_csv(path);
+}
+
 std::string CalibrationResult::summary() const {
   std::ostringstream s;
   s << std::setprecision(6);

@@ -73,6 +73,11 @@ struct CalibrationResult {
 /// membrane at every load of the case: coarse grid, then bounded Nelder-Mead from the best point.
 CalibrationResult calibrate(const Case& c, const CalibrationOptions& options = {});
 
+/// Writes the numbers of a calibration as a one-row CSV (k_a_initial, l_max_ratio_initial, k_a,
+/// l_max_ratio, error_initial, error_calibrated, rms_initial, rms_calibrated, n_evaluations,
+/// wall_s), read back by the report.
+void write_calibration_csv(const CalibrationResult& r, const std::string& path);
+
 /// The case with the fitted k_a and l_max_ratio (name suffixed "_calibrated").
 Case calibrated_case(const Case& c, const CalibrationResult& r);
 

@@ -29,6 +29,9 @@
 #include <Eigen/Core>
 
 #include <memory>
+#include <string>
+#include <utility>
+#include <vector>
 
 namespace mesowall::compare {
 
@@ -73,5 +76,21 @@ class CauchyBornMembrane : public continuum::MembraneLaw {
   std::unique_ptr<Impl> impl_;
   double h0_ = 0.0;
 };
+
+/// The GOH membrane law of a case (its goh_parameters(), frame tube or sheet, thickness H).
+continuum::GohMembraneLaw goh_membrane_law(const Case& c);
+
+/// The membrane equations (SPEC §4.1) of a case solved with any law along the case's load path:
+/// open or fixed-λz pressure sweep, axial-force sweep at the case's fixed pressure, or the sheet
+/// with equal edge forces. First column c.load_column() (P_kPa, P_mmHg or F_mN), then the
+/// membrane sweep's columns (continuum/membrane.h). Axial forces are closed-vessel forces when
+/// the case asks for them (loading.closed_vessel_axial_force).
+Table case_membrane_table(const Case& c, const continuum::MembraneLaw& law);
+
+/// The quantities compared for a case, with whether each is normalised by its range (forces)
+/// rather than by its value: tube (open) lambda_theta, lambda_z; tube at fixed λz lambda_theta,
+/// outer_diameter_mm, axial_force_mN (range); axial-force sweep lambda_theta, lambda_z,
+/// outer_diameter_mm; sheet lambda_x, lambda_y.
+std::vector<std::pair<std::string, bool>> compared_quantities(const Case& c);
 
 } // namespace mesowall::compare

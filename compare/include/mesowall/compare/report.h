@@ -1,0 +1,95 @@
+#pragma once
+/// @file report.h
+/// @brief The report page (results/report.md): every figure, the table of errors, the error
+/// decomposition (discretization / model form, paper and calibrated parameters), calibration,
+/// convergence orders and per-case times; plus the call of the plotting scripts.
+///
+/// Typical use after `verify` has written DIR/<case>/<model>.csv for every case:
+///   ReportData d = collect_results(dir, cases);   // reads the CSVs, computes the errors
+///   make_plots(dir);                               // compare/plots/plot_all.py
+///   write_report(dir, d);                          // DIR/report.md
+
+#include "mesowall/common/table.h"
+#include "mesowall/compare/case.h"
+#include "mesowall/compare/convergence.h"
+
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace mesowall::compare {
+
+/// Reads a CSV written by Table::write_csv (numeric cells; a non-numeric cell becomes NaN).
+/// Throws std::runtime_error if the file cannot be read.
+Table read_csv_table(const std::string& path);
+
+/// Wall time and size of one model run of a case (from summary.json or the caller).
+struct ModelRun {
+  std::string model;         ///< "dpd", "membrane", ...
+  double wall_seconds = 0.0; ///< NaN if unknown
+  long size = 0;             ///< particles or DoFs (0 if not applicable)
+};
+
+/// The largest difference of one quantity between a model and a reference along a case.
+struct ErrorRow {
+  std::string model, reference, quantity;
+  double max_error = 0.0; ///< relative (or relative to the range, see by_range)
+  bool by_range = false;  ///< normalised by the reference's range (forces)
+  double tolerance = 0.0; ///< goal, if the verification states one (0: none)
+};
+
+/// Error decomposition of one DPD curve (SPEC §4.3): discretization = DPD vs its Cauchy-Born
+/// membrane, model form = Cauchy-Born vs GOH membrane, total = DPD vs GOH membrane.
+struct DecompositionRow {
+  std::string parameters; ///< "paper" or "calibrated"
+  std::string quantity;
+  double discretization = 0.0, model_form = 0.0, total = 0.0;
+};
+
+/// Everything the report shows for one case.
+struct CaseReport {
+  std::string name, description;
+  std::vector<ModelRun> runs;
+  std::vector<ErrorRow> errors;
+  std::vector<DecompositionRow> decomposition;
+  /// Calibration (wlc_pow cases): k_a, l_max/l0 before -> after and the remaining error.
+  std::optional<std::map<std::string, double>> calibration;
+  double wall_seconds = 0.0; ///< total time spent on the case (NaN if unknown)
+};
+
+/// The whole report.
+struct ReportData {
+  std::string title = "mesowall verification report";
+  std::vector<CaseReport> cases;
+  std::vector<ConvergenceStudy> convergence; ///< DPD and FE studies (their CSVs in DIR)
+  std::vector<std::string> notes;            ///< free lines shown at the top
+  double total_seconds = 0.0;
+};
+
+/// Errors of every model against the GOH membrane and against the Cauchy-Born membrane (those
+/// present in `tables`, keyed by model name), on compared_quantities(c).
+std::vector<ErrorRow> case_errors(const Case& c, const std::map<std::string, Table>& tables);
+
+/// The decomposition rows of one DPD table, given its Cauchy-Born and GOH membrane tables.
+std::vector<DecompositionRow> decompose_errors(const Case& c, const Table& dpd,
+                                               const Table& cauchy_born, const Table& goh,
+                                               const std::string& parameters);
+
+/// Builds a CaseReport for each case from DIR/<case>/*.csv (model CSVs; dpd_calibrated.csv and
+/// cauchy_born_calibrated.csv if present; calibration.csv if present) and DIR/<case>/summary.json
+/// (wall times, sizes). Cases whose folder is missing are listed without data. Also picks up
+/// DIR/convergence_*.csv studies.
+ReportData collect_results(const std::string& dir, const std::vector<Case>& cases);
+
+/// Runs compare/plots/plot_all.py on DIR with /usr/bin/python3 (the scripts are looked up in
+/// $MESOWALL_PLOTS, then compare/plots below the working directory and its parents, then next
+/// to the program's source tree). Returns false (and prints why on stderr) if it fails; the
+/// report is still written, without the missing figures.
+bool make_plots(const std::string& dir);
+
+/// Writes DIR/report.md (atomically): notes, per-case times, the error table, the error
+/// decomposition, calibration, convergence tables with fitted orders, and every PNG found in DIR.
+void write_report(const std::string& dir, const ReportData& data);
+
+} // namespace mesowall::compare

@@ -1,0 +1,419 @@
+/// @file report.cc
+/// @brief CSV reading, error tables, decomposition, plots and the report page.
+
+#include "mesowall/compare/report.h"
+#include "mesowall/compare/cauchy_born.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+#include <unistd.h>
+
+namespace fs = std::filesystem;
+
+namespace mesowall::compare {
+
+namespace {
+
+const double nan_v = std::numeric_limits<double>::quiet_NaN();
+
+std::vector<std::string> split_csv_line(const std::string& line) {
+  std::vector<std::string> out;
+  std::string cur;
+  for (char ch : line) {
+    if (ch == ',') {
+      out.push_back(cur);
+      cur.clear();
+    } else if (ch != '\r') {
+      cur += ch;
+    }
+  }
+  out.push_back(cur);
+  return out;
+}
+
+/// Minimal JSON scanner: finds `"key": <number>` pairs inside the object that follows
+/// `"section"` (nested one level), enough for the per-model entries of summary.json.
+/// Returns NaN if absent.
+double json_number_in(const std::string& text, const std::string& section,
+                      const std::vector<std::string>& keys) {
+  std::size_t pos = text.find("\"" + section + "\"");
+  if (pos == std::string::npos)
+    return nan_v;
+  pos = text.find('{', pos);
+  if (pos == std::string::npos)
+    return nan_v;
+  // End of this object.
+  int depth = 0;
+  std::size_t end = pos;
+  bool in_string = false;
+  for (; end < text.size(); ++end) {
+    const char ch = text[end];
+    if (ch == '"' && (end == 0 || text[end - 1] != '\\'))
+      in_string = !in_string;
+    if (in_string)
+      continue;
+    if (ch == '{')
+      ++depth;
+    if (ch == '}' && --depth == 0)
+      break;
+  }
+  const std::string obj = text.substr(pos, end - pos + 1);
+  for (const auto& key : keys) {
+    const std::size_t k = obj.find("\"" + key + "\"");
+    if (k == std::string::npos)
+      continue;
+    std::size_t c = obj.find(':', k);
+    if (c == std::string::npos)
+      continue;
+    ++c;
+    while (c < obj.size() && std::isspace(static_cast<unsigned char>(obj[c])))
+      ++c;
+    char* e = nullptr;
+    const double v = std::strtod(obj.c_str() + c, &e);
+    if (e != obj.c_str() + c)
+      return v;
+  }
+  return nan_v;
+}
+
+std::string fmt(double v, int prec = 3, bool percent = false) {
+  if (!std::isfinite(v))
+    return "–";
+  std::ostringstream s;
+  if (percent)
+    s << std::fixed << std::setprecision(prec) << 100.0 * v << " %";
+  else
+    s << std::setprecision(prec) << v;
+  return s.str();
+}
+
+std::optional<Table> try_read(const fs::path& p) {
+  if (!fs::exists(p))
+    return std::nullopt;
+  try {
+    Table t = read_csv_table(p.string());
+    if (t.rows.empty())
+      return std::nullopt;
+    return t;
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+}
+
+} // namespace
+
+Table read_csv_table(const std::string& path) {
+  std::ifstream in(path);
+  if (!in)
+    throw std::runtime_error("cannot read " + path);
+  Table t;
+  std::string line;
+  if (!std::getline(in, line))
+    throw std::runtime_error(path + ": empty file");
+  t.columns = split_csv_line(line);
+  while (std::getline(in, line)) {
+    if (line.empty())
+      continue;
+    const auto cells = split_csv_line(line);
+    if (cells.size() != t.columns.size())
+      throw std::runtime_error(path + ": row with " + std::to_string(cells.size()) + " cells for " +
+                               std::to_string(t.columns.size()) + " columns");
+    std::vector<double> r;
+    for (const auto& c : cells) {
+      char* e = nullptr;
+      const double v = std::strtod(c.c_str(), &e);
+      r.push_back(e == c.c_str() ? nan_v : v);
+    }
+    t.add_row(r);
+  }
+  return t;
+}
+
+std::vector<ErrorRow> case_errors(const Case& c, const std::map<std::string, Table>& tables) {
+  std::vector<ErrorRow> out;
+  const auto qs = compared_quantities(c);
+  for (const std::string ref : {"membrane", "cauchy_born"}) {
+    auto r = tables.find(ref);
+    if (r == tables.end())
+      continue;
+    for (const auto& [model, t] : tables) {
+      if (model == ref || (ref == "cauchy_born" && model != "dpd"))
+        continue;
+      for (const auto& [q, by_range] : qs) {
+        const double e =
+            max_error(t, r->second, q, by_range ? ErrorNorm::range : ErrorNorm::relative);
+        if (std::isfinite(e) || std::isinf(e))
+          out.push_back({model, ref, q, e, by_range, 0.0});
+      }
+    }
+  }
+  return out;
+}
+
+std::vector<DecompositionRow> decompose_errors(const Case& c, const Table& dpd,
+                                               const Table& cauchy_born, const Table& goh,
+                                               const std::string& parameters) {
+  std::vector<DecompositionRow> out;
+  for (const auto& [q, by_range] : compared_quantities(c)) {
+    const ErrorNorm n = by_range ? ErrorNorm::range : ErrorNorm::relative;
+    DecompositionRow r;
+    r.parameters = parameters;
+    r.quantity = q;
+    r.discretization = max_error(dpd, cauchy_born, q, n);
+    r.model_form = max_error(cauchy_born, goh, q, n);
+    r.total = max_error(dpd, goh, q, n);
+    out.push_back(r);
+  }
+  return out;
+}
+
+ReportData collect_results(const std::string& dir, const std::vector<Case>& cases) {
+  ReportData d;
+  for (const auto& c : cases) {
+    CaseReport cr;
+    cr.name = c.name;
+    cr.description = c.description;
+    cr.wall_seconds = nan_v;
+    const fs::path cd = fs::path(dir) / c.name;
+    std::map<std::string, Table> tables;
+    for (const std::string m : {"dpd", "membrane", "thickwall", "fe", "cauchy_born",
+                                "dpd_calibrated", "cauchy_born_calibrated"})
+      if (auto t = try_read(cd / (m + ".csv")))
+        tables[m] = *t;
+    std::map<std::string, Table> main_tables;
+    for (const auto& [m, t] : tables)
+      if (m.find("calibrated") == std::string::npos)
+        main_tables[m] = t;
+    cr.errors = case_errors(c, main_tables);
+    if (tables.count("dpd") && tables.count("cauchy_born") && tables.count("membrane"))
+      for (auto& r :
+           decompose_errors(c, tables["dpd"], tables["cauchy_born"], tables["membrane"], "paper"))
+        cr.decomposition.push_back(r);
+    if (tables.count("dpd_calibrated") && tables.count("cauchy_born_calibrated") &&
+        tables.count("membrane"))
+      for (auto& r : decompose_errors(c, tables["dpd_calibrated"], tables["cauchy_born_calibrated"],
+                                      tables["membrane"], "calibrated"))
+        cr.decomposition.push_back(r);
+    if (auto cal = try_read(cd / "calibration.csv")) {
+      std::map<std::string, double> m;
+      for (std::size_t i = 0; i < cal->columns.size(); ++i)
+        m[cal->columns[i]] = cal->rows[0][i];
+      cr.calibration = m;
+    }
+    // Times and sizes from summary.json.
+    std::ifstream js((cd / "summary.json").string());
+    if (js) {
+      const std::string text((std::istreambuf_iterator<char>(js)),
+                             std::istreambuf_iterator<char>());
+      for (const auto& [m, t] : main_tables) {
+        ModelRun run;
+        run.model = m;
+        run.wall_seconds = json_number_in(text, m, {"wall_seconds", "wall_time_s", "wall_s"});
+        const double n = json_number_in(text, m, {"n_particles", "particles", "n_dofs", "dofs"});
+        run.size = std::isfinite(n) ? static_cast<long>(n) : 0;
+        cr.runs.push_back(run);
+      }
+      double total = 0.0;
+      bool any = false;
+      for (const auto& r : cr.runs)
+        if (std::isfinite(r.wall_seconds)) {
+          total += r.wall_seconds;
+          any = true;
+        }
+      cr.wall_seconds = any ? total : nan_v;
+    } else {
+      for (const auto& [m, t] : main_tables)
+        cr.runs.push_back({m, nan_v, 0});
+    }
+    d.cases.push_back(cr);
+  }
+  // Convergence studies written as CSV (ConvergenceStudy::to_table()).
+  if (fs::exists(dir)) {
+    std::vector<fs::path> files;
+    for (const auto& e : fs::recursive_directory_iterator(dir))
+      if (e.is_regular_file() && e.path().extension() == ".csv" &&
+          e.path().filename().string().rfind("convergence", 0) == 0)
+        files.push_back(e.path());
+    std::sort(files.begin(), files.end());
+    for (const auto& f : files) {
+      auto t = try_read(f);
+      if (!t || t->find("h_mm") < 0)
+        continue;
+      ConvergenceStudy st;
+      st.name = fs::relative(f, dir).string();
+      const int ih = t->find("h_mm"), il = t->find("level"), iw = t->find("wall_s");
+      int in = -1;
+      for (std::size_t i = 0; i < t->columns.size(); ++i)
+        if (t->columns[i].rfind("n_", 0) == 0) {
+          in = static_cast<int>(i);
+          st.size_label = t->columns[i].substr(2);
+        }
+      for (const auto& r : t->rows) {
+        ConvergenceLevel l;
+        l.level = il >= 0 ? static_cast<int>(r[il]) : 0;
+        l.h = r[ih];
+        l.n_unknowns = in >= 0 ? static_cast<long>(r[in]) : 0;
+        l.wall_seconds = iw >= 0 ? r[iw] : 0.0;
+        for (std::size_t i = 0; i < t->columns.size(); ++i)
+          if (t->columns[i].rfind("error_", 0) == 0)
+            l.errors[t->columns[i].substr(6)] = r[i];
+        st.levels.push_back(l);
+      }
+      d.convergence.push_back(st);
+    }
+  }
+  return d;
+}
+
+bool make_plots(const std::string& dir) {
+  std::vector<fs::path> candidates;
+  if (const char* env = std::getenv("MESOWALL_PLOTS"))
+    candidates.emplace_back(env);
+  for (fs::path p = fs::current_path();; p = p.parent_path()) {
+    candidates.push_back(p / "compare" / "plots");
+    if (p == p.parent_path())
+      break;
+  }
+  char exe[4096];
+  const ssize_t n = readlink("/proc/self/exe", exe, sizeof(exe) - 1);
+  if (n > 0) {
+    exe[n] = '\0';
+    for (fs::path p = fs::path(exe).parent_path(); p != p.parent_path(); p = p.parent_path())
+      candidates.push_back(p / "compare" / "plots");
+  }
+  fs::path script;
+  for (const auto& c : candidates)
+    if (fs::exists(c / "plot_all.py")) {
+      script = c / "plot_all.py";
+      break;
+    }
+  if (script.empty()) {
+    std::cerr << "make_plots: compare/plots/plot_all.py not found (set MESOWALL_PLOTS)\n";
+    return false;
+  }
+  const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+  const std::string cmd =
+      python + " '" + script.string() + "' '" + dir + "' > '" + dir + "/plots.log' 2>&1";
+  const int rc = std::system(cmd.c_str());
+  if (rc != 0) {
+    std::cerr << "make_plots: '" << cmd << "' failed (exit " << rc << "), see " << dir
+              << "/plots.log\n";
+    return false;
+  }
+  return true;
+}
+
+void write_report(const std::string& dir, const ReportData& data) {
+  std::ostringstream s;
+  s << "# " << data.title << "\n\n";
+  for (const auto& n : data.notes)
+    s << n << "\n\n";
+  if (data.total_seconds > 0)
+    s << "Total time: " << fmt(data.total_seconds, 3) << " s.\n\n";
+
+  // Times.
+  s << "## Cases and times\n\n| case | models (wall time s, particles/DoFs) | total s |\n"
+       "|---|---|---|\n";
+  for (const auto& c : data.cases) {
+    s << "| " << c.name << " | ";
+    for (std::size_t i = 0; i < c.runs.size(); ++i) {
+      const auto& r = c.runs[i];
+      s << (i ? ", " : "") << r.model << " " << fmt(r.wall_seconds, 3);
+      if (r.size > 0)
+        s << " (" << r.size << ")";
+    }
+    s << " | " << fmt(c.wall_seconds, 3) << " |\n";
+  }
+
+  // Errors.
+  s << "\n## Errors along the load path\n\nMax over the load path of |model − reference| / "
+       "|reference| (forces: / range of the reference).\n\n"
+       "| case | model | reference | quantity | max error | goal |\n|---|---|---|---|---|---|\n";
+  for (const auto& c : data.cases)
+    for (const auto& e : c.errors)
+      s << "| " << c.name << " | " << e.model << " | " << e.reference << " | " << e.quantity
+        << (e.by_range ? " (range)" : "") << " | " << fmt(e.max_error, 3, true) << " | "
+        << (e.tolerance > 0 ? fmt(e.tolerance, 2, true) : "") << " |\n";
+
+  // Decomposition.
+  s << "\n## Error decomposition (SPEC §4.3)\n\n"
+       "discretization = DPD vs its Cauchy-Born membrane; model form = Cauchy-Born vs GOH "
+       "membrane (zero for neo_hookean); total = DPD vs GOH membrane.\n\n"
+       "| case | parameters | quantity | discretization | model form | total |\n"
+       "|---|---|---|---|---|---|\n";
+  for (const auto& c : data.cases)
+    for (const auto& r : c.decomposition)
+      s << "| " << c.name << " | " << r.parameters << " | " << r.quantity << " | "
+        << fmt(r.discretization, 3, true) << " | " << fmt(r.model_form, 3, true) << " | "
+        << fmt(r.total, 3, true) << " |\n";
+
+  // Calibration.
+  bool any_cal = false;
+  for (const auto& c : data.cases)
+    any_cal = any_cal || c.calibration.has_value();
+  if (any_cal) {
+    s << "\n## Calibration of wlc_pow (SPEC §4.4)\n\n| case | k_a (kPa) | l_max/l0 | max "
+         "error CB vs GOH | rms |\n|---|---|---|---|---|\n";
+    for (const auto& c : data.cases) {
+      if (!c.calibration)
+        continue;
+      auto g = [&](const char* k) {
+        auto it = c.calibration->find(k);
+        return it == c.calibration->end() ? nan_v : it->second;
+      };
+      s << "| " << c.name << " | " << fmt(g("k_a_initial"), 4) << " → " << fmt(g("k_a"), 4) << " | "
+        << fmt(g("l_max_ratio_initial"), 4) << " → " << fmt(g("l_max_ratio"), 4) << " | "
+        << fmt(g("error_initial"), 3, true) << " → " << fmt(g("error_calibrated"), 3, true) << " | "
+        << fmt(g("rms_initial"), 3, true) << " → " << fmt(g("rms_calibrated"), 3, true) << " |\n";
+    }
+  }
+
+  // Convergence.
+  if (!data.convergence.empty()) {
+    s << "\n## Convergence\n\n";
+    for (const auto& st : data.convergence)
+      s << "```\n" << st.text_table() << "```\n\n";
+  }
+
+  // Figures.
+  s << "\n## Figures\n\n";
+  std::vector<fs::path> pngs;
+  if (fs::exists(dir))
+    for (const auto& e : fs::recursive_directory_iterator(dir))
+      if (e.is_regular_file() && e.path().extension() == ".png")
+        pngs.push_back(fs::relative(e.path(), dir));
+  std::sort(pngs.begin(), pngs.end());
+  std::string last;
+  for (const auto& p : pngs) {
+    const std::string folder = p.has_parent_path() ? p.parent_path().string() : "";
+    if (folder != last) {
+      s << "### " << (folder.empty() ? "studies" : folder) << "\n\n";
+      last = folder;
+    }
+    s << "![" << p.stem().string() << "](" << p.string() << ")\n\n";
+  }
+  if (pngs.empty())
+    s << "(no figures: run compare/plots/plot_all.py " << dir << ")\n";
+
+  fs::create_directories(dir);
+  const std::string path = (fs::path(dir) / "report.md").string(), tmp = path + ".tmp";
+  {
+    std::ofstream o(tmp);
+    if (!o)
+      throw std::runtime_error("cannot write " + tmp);
+    o << s.str();
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0)
+    throw std::runtime_error("cannot rename " + tmp + " to " + path);
+}
+
+} // namespace mesowall::compare
