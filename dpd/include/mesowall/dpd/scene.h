@@ -6,10 +6,17 @@
 #include <mesowall/dpd/scene_config.h>
 #include <mesowall/dpd/wall_mesh.h>
 
+#include <functional>
 #include <memory>
+#include <string>
 #include <vector>
 
 namespace mesowall::dpd {
+
+/// Computes the current thickness field from positions: per particle (into the first vector,
+/// eqs. 2.4-2.5) and per triangle (into the second, h_t = h_t0 A_t0 / A_t).
+using ThicknessModel = std::function<void(const Positions& x, Eigen::VectorXd& particle_thickness,
+                                          Eigen::VectorXd& triangle_thickness)>;
 
 /// Particles + reference mesh + the list of active terms. build_scene() is the only place where
 /// terms are chosen; solvers see a scene only through update_state() and compute_forces().
@@ -18,6 +25,18 @@ class Scene {
   Particles particles;
   WallMesh mesh;
   std::vector<std::unique_ptr<ForceTerm>> terms;
+
+  /// Thickness field evaluator (set by build_scene from dpd::ThicknessField); empty: thickness
+  /// stays as it is (e.g. a mock scene in tests).
+  ThicknessModel thickness_model;
+  /// Current triangle thickness (mm), filled by update_state() when thickness_model is set.
+  Eigen::VectorXd triangle_thickness;
+  /// Natural force unit of the scene (mN), mu0 H l0: floor of the load scale that the relative
+  /// force residual is measured against (solvers/residual.h), so that an unloaded step is judged
+  /// against the elastic force of a unit strain of one cell instead of zero.
+  double force_unit = 1.0;
+  /// The configuration the scene was built from (empty for hand-made scenes).
+  SceneConfig config;
 
   /// Recomputes the thickness field (eqs. 2.4-2.5) from the current positions and refreshes every
   /// term's frozen coefficients.
@@ -31,6 +50,18 @@ class Scene {
 
   /// Largest stiffness bound over all terms at x (mN/mm).
   double stiffness_bound(const Positions& x) const;
+
+  /// The name of the term with the largest stiffness bound at x ("" if there are no terms).
+  std::string stiffest_term(const Positions& x) const;
+
+  /// Sum of the forces of the external terms (is_internal() false) at x into f (set, not added).
+  void external_forces(const Positions& x, Positions& f) const;
+
+  /// The first term with this name, or nullptr.
+  ForceTerm* find_term(const std::string& name) const;
+
+  /// Term names in order, comma separated (for logs).
+  std::string term_list() const;
 };
 
 /// Builds the scene of a case: mesh, particles, and the terms the config enables.

@@ -1,0 +1,90 @@
+#pragma once
+/// @file equilibrium.h
+/// @brief Quasi-static equilibrium solvers: Newton on the total energy (sparse Hessian, Eigen
+/// SimplicialLDLT, Levenberg-Marquardt shift, backtracking line search) and FIRE (force only).
+
+#include <mesowall/dpd/scene.h>
+#include <mesowall/dpd/solvers/constraints.h>
+#include <mesowall/dpd/solvers/residual.h>
+
+#include <limits>
+#include <memory>
+#include <string>
+
+namespace mesowall::dpd {
+
+/// Outcome of one equilibrium solve at fixed loads.
+struct SolveReport {
+  bool converged = false;
+  int iterations = 0;                                           ///< Newton or FIRE iterations
+  double residual = std::numeric_limits<double>::quiet_NaN();   ///< relative (residual.h)
+  double max_force = std::numeric_limits<double>::quiet_NaN();  ///< mN
+  double load_scale = std::numeric_limits<double>::quiet_NaN(); ///< mN
+  double energy = std::numeric_limits<double>::quiet_NaN();     ///< mJ
+  int n_factorizations = 0;                                     ///< Newton only
+  std::string failure; ///< why it did not converge (iteration, term, particle)
+};
+
+/// Options shared by the solvers.
+struct EquilibriumOptions {
+  double tolerance = 1e-8; ///< on the relative residual
+  int max_iterations = 200;
+  bool verbose = false;
+};
+
+/// Drives a scene to equilibrium at its current loads; fixed DOFs keep their values in x.
+/// On return the scene holds the last state (update_state() and compute_forces() done), whether
+/// or not it converged; report.converged says which.
+class EquilibriumSolver {
+ public:
+  explicit EquilibriumSolver(EquilibriumOptions options)
+      : options_(options) {}
+  virtual ~EquilibriumSolver() = default;
+  /// "newton" or "fire".
+  virtual std::string name() const = 0;
+  /// Solves; never throws on divergence (the report says what failed).
+  virtual SolveReport solve(Scene& scene, const Constraints& constraints) = 0;
+  const EquilibriumOptions& options() const { return options_; }
+  EquilibriumOptions& options() { return options_; }
+
+ protected:
+  EquilibriumOptions options_;
+};
+
+/// Newton-Raphson on the total energy. Each iteration: refresh coefficients (update_state), sparse
+/// Hessian of the free DOFs from every term with has_hessian() (terms without one contribute
+/// nothing; the follower pressure term contributes what its add_hessian() gives), factorization
+/// with SimplicialLDLT; if it fails or D has a non-positive entry, a diagonal shift mu I is added
+/// and increased tenfold until the factor is positive definite (Levenberg-Marquardt). Backtracking
+/// line search: a step length is accepted when every term's check() passes, the energy is finite
+/// and either the energy satisfies Armijo's condition or the force-residual norm decreases.
+class NewtonSolver : public EquilibriumSolver {
+ public:
+  using EquilibriumSolver::EquilibriumSolver;
+  std::string name() const override { return "newton"; }
+  SolveReport solve(Scene& scene, const Constraints& constraints) override;
+};
+
+/// FIRE (Bitzek et al. 2006) with semi-implicit Euler steps, coefficient refresh every iteration.
+/// dt_max = sqrt(m_min / k_max), k_max = Scene::stiffness_bound (the stiffest active term),
+/// refreshed every 50 iterations; dt starts at dt_max / 4.
+class FireSolver : public EquilibriumSolver {
+ public:
+  using EquilibriumSolver::EquilibriumSolver;
+  std::string name() const override { return "fire"; }
+  SolveReport solve(Scene& scene, const Constraints& constraints) override;
+  /// The maximal step of the last solve (s).
+  double last_dt_max() const { return dt_max_; }
+
+ private:
+  double dt_max_ = 0.0;
+};
+
+/// The solver a SolverConfig asks for (verlet is not a quasi-static method: throws).
+/// Newton gets min(max_iterations, 200) iterations per solve.
+std::unique_ptr<EquilibriumSolver> make_equilibrium_solver(const SolverConfig& config);
+
+/// The relaxation step FIRE would use for this scene: sqrt(min mass / stiffness_bound).
+double relaxation_step(const Scene& scene);
+
+} // namespace mesowall::dpd

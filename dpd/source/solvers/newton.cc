@@ -1,0 +1,227 @@
+#include <mesowall/dpd/solvers/equilibrium.h>
+
+#include <Eigen/SparseCholesky>
+
+#include <cmath>
+#include <iostream>
+#include <sstream>
+
+namespace mesowall::dpd {
+
+namespace {
+
+/// Force-residual 2-norm over the free DOFs of f.
+double free_norm(const Positions& f, const Constraints& c) {
+  double s = 0.0;
+  const double* p = f.data();
+  for (std::size_t k = 0; k < c.fixed.size(); ++k)
+    if (!c.fixed[k])
+      s += p[k] * p[k];
+  return std::sqrt(s);
+}
+
+std::string at_iteration(int it, const std::string& what) {
+  std::ostringstream s;
+  s << "iteration " << it << ": " << what;
+  return s.str();
+}
+
+} // namespace
+
+SolveReport NewtonSolver::solve(Scene& scene, const Constraints& constraints) {
+  using SpMat = Eigen::SparseMatrix<double>;
+  SolveReport report;
+  Particles& p = scene.particles;
+  const Eigen::Index n = p.size();
+  const int n_dof = static_cast<int>(3 * n);
+
+  // Free-DOF numbering.
+  std::vector<int> free_index(static_cast<std::size_t>(n_dof), -1);
+  std::vector<int> dof_of_free;
+  for (int k = 0; k < n_dof; ++k)
+    if (!constraints.fixed[static_cast<std::size_t>(k)]) {
+      free_index[static_cast<std::size_t>(k)] = static_cast<int>(dof_of_free.size());
+      dof_of_free.push_back(k);
+    }
+  const int n_free = static_cast<int>(dof_of_free.size());
+
+  scene.update_state();
+  double energy = scene.compute_forces();
+  Residual res = measure_residual(scene, constraints);
+  const double initial = res.relative;
+  auto fill = [&](int it) {
+    report.iterations = it;
+    report.residual = res.relative;
+    report.max_force = res.max_free_force;
+    report.load_scale = res.load_scale;
+    report.energy = energy;
+  };
+  fill(0);
+  if (!res.finite || !std::isfinite(energy)) {
+    report.failure = at_iteration(0, diagnose(scene, p.x, &constraints).str());
+    return report;
+  }
+  if (const auto msg = first_check_failure(scene, p.x); !msg.empty()) {
+    report.failure = at_iteration(0, "state outside the domain of term " + msg);
+    return report;
+  }
+
+  Triplets triplets;
+  Triplets reduced;
+  SpMat K(n_free, n_free), Ks(n_free, n_free), shift(n_free, n_free);
+  shift.setIdentity();
+  Eigen::SimplicialLDLT<SpMat> ldlt;
+  Eigen::VectorXd rhs(n_free), dx(n_free);
+  Positions x0(3, n), ftrial(3, n);
+  double mu = 0.0; // Levenberg-Marquardt shift, kept between iterations and relaxed on success
+  bool analyzed = false;
+  Eigen::Index last_nnz = -1;
+
+  for (int it = 1; it <= options_.max_iterations; ++it) {
+    if (res.relative <= options_.tolerance) {
+      report.converged = true;
+      return report;
+    }
+    // Hessian of the free DOFs.
+    triplets.clear();
+    for (const auto& term : scene.terms)
+      if (term->has_hessian())
+        term->add_hessian(p.x, triplets);
+    reduced.clear();
+    reduced.reserve(triplets.size() + static_cast<std::size_t>(n_free));
+    for (const auto& t : triplets) {
+      const int r = free_index[static_cast<std::size_t>(t.row())];
+      const int c = free_index[static_cast<std::size_t>(t.col())];
+      if (r >= 0 && c >= 0)
+        reduced.emplace_back(r, c, t.value());
+    }
+    for (int k = 0; k < n_free; ++k)
+      reduced.emplace_back(k, k, 0.0);
+    K.setFromTriplets(reduced.begin(), reduced.end());
+    double diag_scale = 0.0;
+    for (int k = 0; k < n_free; ++k)
+      diag_scale = std::max(diag_scale, std::abs(K.coeff(k, k)));
+    if (!(diag_scale > 0.0) || !std::isfinite(diag_scale))
+      diag_scale = 1.0;
+    for (int k = 0; k < n_free; ++k)
+      rhs[k] = p.f.data()[dof_of_free[static_cast<std::size_t>(k)]];
+
+    // Factorize with the smallest shift that gives a positive definite matrix.
+    bool factored = false;
+    for (int attempt = 0; attempt < 30; ++attempt) {
+      Ks = mu > 0.0 ? SpMat(K + mu * shift) : K;
+      if (!analyzed || Ks.nonZeros() != last_nnz) {
+        ldlt.analyzePattern(Ks);
+        analyzed = true;
+        last_nnz = Ks.nonZeros();
+      }
+      ldlt.factorize(Ks);
+      ++report.n_factorizations;
+      if (ldlt.info() == Eigen::Success && ldlt.vectorD().minCoeff() > 0.0) {
+        dx = ldlt.solve(rhs);
+        if (dx.allFinite() && dx.dot(rhs) > 0.0) {
+          factored = true;
+          break;
+        }
+      }
+      mu = mu > 0.0 ? 10.0 * mu : 1e-10 * diag_scale;
+    }
+    if (!factored) {
+      report.failure =
+          at_iteration(it, "no positive definite shifted Hessian (mu = " + std::to_string(mu) +
+                               "); " + diagnose(scene, p.x, &constraints).str());
+      return report;
+    }
+
+    // Backtracking line search with frozen coefficients.
+    x0 = p.x;
+    const double slope = dx.dot(rhs); // -dE/dalpha at alpha = 0
+    const double r0 = free_norm(p.f, constraints);
+    double alpha = 1.0;
+    bool accepted = false;
+    std::string last_reject;
+    for (int ls = 0; ls < 40; ++ls, alpha *= 0.5) {
+      p.x = x0;
+      for (int k = 0; k < n_free; ++k)
+        p.x.data()[dof_of_free[static_cast<std::size_t>(k)]] += alpha * dx[k];
+      const std::string bad = first_check_failure(scene, p.x);
+      if (!bad.empty()) {
+        last_reject = "check: " + bad;
+        continue;
+      }
+      const double e = scene.energy(p.x);
+      if (!std::isfinite(e)) {
+        last_reject = "non-finite energy";
+        continue;
+      }
+      if (e <= energy - 1e-4 * alpha * slope) {
+        accepted = true;
+        break;
+      }
+      ftrial.setZero();
+      for (const auto& term : scene.terms)
+        term->add_forces(p.x, ftrial);
+      const double rt = free_norm(ftrial, constraints);
+      if (std::isfinite(rt) && rt < (1.0 - 1e-4 * alpha) * r0) {
+        accepted = true;
+        break;
+      }
+      last_reject = "no decrease of energy or residual";
+    }
+    if (!accepted) {
+      p.x = x0;
+      report.failure = at_iteration(it, "line search failed (" + last_reject + "); " +
+                                            diagnose(scene, p.x, &constraints).str());
+      return report;
+    }
+    if (alpha == 1.0)
+      mu *= 0.1;
+    if (mu < 1e-14 * diag_scale)
+      mu = 0.0;
+
+    scene.update_state();
+    energy = scene.compute_forces();
+    res = measure_residual(scene, constraints);
+    fill(it);
+    if (options_.verbose)
+      std::cerr << "  newton " << it << ": residual " << res.relative << " (max |f| "
+                << res.max_free_force << " mN at particle " << res.worst_particle << "), step "
+                << alpha << ", shift " << mu << "\n";
+    if (!res.finite || !std::isfinite(energy)) {
+      report.failure = at_iteration(it, diagnose(scene, p.x, &constraints).str());
+      return report;
+    }
+    if (res.relative > 1e6 * std::max(initial, options_.tolerance)) {
+      report.failure = at_iteration(it, "residual grew to " + std::to_string(res.relative) + "; " +
+                                            diagnose(scene, p.x, &constraints).str());
+      return report;
+    }
+  }
+  if (res.relative <= options_.tolerance) {
+    report.converged = true;
+    return report;
+  }
+  report.failure = at_iteration(report.iterations,
+                                "not converged (residual " + std::to_string(res.relative) +
+                                    " > tolerance); " + diagnose(scene, p.x, &constraints).str());
+  return report;
+}
+
+std::unique_ptr<EquilibriumSolver> make_equilibrium_solver(const SolverConfig& config) {
+  EquilibriumOptions o;
+  o.tolerance = config.force_tolerance;
+  o.verbose = config.verbose;
+  switch (config.method) {
+  case SolverConfig::Method::newton:
+    o.max_iterations = std::min(config.max_iterations, 200);
+    return std::make_unique<NewtonSolver>(o);
+  case SolverConfig::Method::fire:
+    o.max_iterations = config.max_iterations;
+    return std::make_unique<FireSolver>(o);
+  default:
+    throw std::runtime_error(
+        "make_equilibrium_solver: method 'verlet' is dynamics, not a quasi-static solver");
+  }
+}
+
+} // namespace mesowall::dpd
