@@ -49,14 +49,25 @@ ThicknessField::ThicknessField(const WallMesh& mesh) {
                                " has zero reference area");
   }
   h0A0_ = h0_t_.cwiseProduct(area0_);
-  inc_start_.assign(static_cast<std::size_t>(n_particles_) + 1, 0);
-  for (Eigen::Index p = 0; p < n_particles_; ++p)
-    inc_start_[p + 1] = inc_start_[p] + count[static_cast<std::size_t>(p)];
+  // CSR over the particles that belong to at least one triangle.
+  std::vector<int> slot(static_cast<std::size_t>(n_particles_), -1);
+  inc_start_.assign(1, 0);
+  for (Eigen::Index p = 0; p < n_particles_; ++p) {
+    const int c = count[static_cast<std::size_t>(p)];
+    if (c == 0)
+      continue;
+    slot[static_cast<std::size_t>(p)] = static_cast<int>(mean_particle_.size());
+    mean_particle_.push_back(static_cast<int>(p));
+    inv_count_.push_back(1.0 / c);
+    inc_start_.push_back(inc_start_.back() + c);
+  }
   inc_tri_.resize(static_cast<std::size_t>(inc_start_.back()));
   std::vector<int> fill(inc_start_.begin(), inc_start_.end() - 1);
   for (Eigen::Index t = 0; t < n_t; ++t)
-    for (int k = 0; k < 3; ++k)
-      inc_tri_[static_cast<std::size_t>(fill[tri_[3 * t + k]]++)] = static_cast<int>(t);
+    for (int k = 0; k < 3; ++k) {
+      const int q = slot[static_cast<std::size_t>(tri_[static_cast<std::size_t>(3 * t + k)])];
+      inc_tri_[static_cast<std::size_t>(fill[static_cast<std::size_t>(q)]++)] = static_cast<int>(t);
+    }
 
   std::vector<bool> bound(static_cast<std::size_t>(n_particles_), false);
   for (const auto& b : topo.bindings) {
@@ -73,12 +84,40 @@ ThicknessField::ThicknessField(const WallMesh& mesh) {
       isolated_.push_back(static_cast<int>(p));
 }
 
+namespace {
+
+// Area of triangle (a, b, c) from raw column-major 3 x n coordinates.
+inline double raw_area(const double* X, int a, int b, int c) {
+  const double* pa = X + 3 * a;
+  const double* pb = X + 3 * b;
+  const double* pc = X + 3 * c;
+  const double e1x = pb[0] - pa[0], e1y = pb[1] - pa[1], e1z = pb[2] - pa[2];
+  const double e2x = pc[0] - pa[0], e2y = pc[1] - pa[1], e2z = pc[2] - pa[2];
+  const double nx = e1y * e2z - e1z * e2y;
+  const double ny = e1z * e2x - e1x * e2z;
+  const double nz = e1x * e2y - e1y * e2x;
+  return 0.5 * std::sqrt(nx * nx + ny * ny + nz * nz);
+}
+
+inline double raw_distance(const double* X, int a, int b) {
+  const double* pa = X + 3 * a;
+  const double* pb = X + 3 * b;
+  const double dx = pb[0] - pa[0], dy = pb[1] - pa[1], dz = pb[2] - pa[2];
+  return std::sqrt(dx * dx + dy * dy + dz * dz);
+}
+
+} // namespace
+
 void ThicknessField::triangle_areas(const Positions& x, Eigen::VectorXd& areas) const {
+  if (x.cols() != n_particles_)
+    throw std::runtime_error("ThicknessField::triangle_areas: " + std::to_string(x.cols()) +
+                             " positions for " + std::to_string(n_particles_) + " particles");
   const Eigen::Index n_t = area0_.size();
   areas.resize(n_t);
+  const double* X = x.data();
   const int* t = tri_.data();
   for (Eigen::Index k = 0; k < n_t; ++k, t += 3)
-    areas[k] = area_of(x, t[0], t[1], t[2]);
+    areas[k] = raw_area(X, t[0], t[1], t[2]);
 }
 
 void ThicknessField::compute(const Positions& x, Eigen::VectorXd& hp, Eigen::VectorXd& ht) const {
@@ -88,37 +127,38 @@ void ThicknessField::compute(const Positions& x, Eigen::VectorXd& hp, Eigen::Vec
   const Eigen::Index n_t = area0_.size();
   ht.resize(n_t);
   hp.resize(n_particles_);
+  const double* X = x.data();
   const int* t = tri_.data();
+  const double* h0A0 = h0A0_.data();
+  double* htp = ht.data();
   for (Eigen::Index k = 0; k < n_t; ++k, t += 3)
-    ht[k] = h0A0_[k] / area_of(x, t[0], t[1], t[2]);
-  // Matrix particles: mean over incident triangles.
-  for (Eigen::Index p = 0; p < n_particles_; ++p) {
-    const int b = inc_start_[p], e = inc_start_[p + 1];
-    if (b == e)
-      continue;
+    htp[k] = h0A0[k] / raw_area(X, t[0], t[1], t[2]);
+  // Matrix particles (those in a triangle): mean over incident triangles.
+  double* hpp = hp.data();
+  const std::size_t n_m = mean_particle_.size();
+  for (std::size_t q = 0; q < n_m; ++q) {
+    const int b = inc_start_[q], e = inc_start_[q + 1];
     double sum = 0.0;
-    for (int q = b; q < e; ++q)
-      sum += ht[inc_tri_[q]];
-    hp[p] = sum / (e - b);
+    for (int r = b; r < e; ++r)
+      sum += htp[inc_tri_[static_cast<std::size_t>(r)]];
+    hpp[mean_particle_[q]] = sum * inv_count_[q];
   }
   // Fibre particles: eqs. 2.4-2.5 (the bound triangle's vertex thicknesses are final above).
   const std::size_t n_b = fibre_particle_.size();
-  for (std::size_t k = 0; k < n_b; ++k) {
+  const int* v = fibre_vertex_.data();
+  for (std::size_t k = 0; k < n_b; ++k, v += 3) {
     const int f = fibre_particle_[k];
-    const int* v = &fibre_vertex_[3 * k];
-    const double d0 = (x.col(f) - x.col(v[0])).norm();
-    const double d1 = (x.col(f) - x.col(v[1])).norm();
-    const double d2 = (x.col(f) - x.col(v[2])).norm();
+    const double d0 = raw_distance(X, f, v[0]);
+    const double d1 = raw_distance(X, f, v[1]);
+    const double d2 = raw_distance(X, f, v[2]);
     const double D = d0 + d1 + d2;
-    if (D > 0.0) {
-      const double inv = 0.5 / D;
-      hp[f] = ((D - d0) * hp[v[0]] + (D - d1) * hp[v[1]] + (D - d2) * hp[v[2]]) * inv;
-    } else {
-      hp[f] = (hp[v[0]] + hp[v[1]] + hp[v[2]]) / 3.0;
-    }
+    if (D > 0.0)
+      hpp[f] = ((D - d0) * hpp[v[0]] + (D - d1) * hpp[v[1]] + (D - d2) * hpp[v[2]]) * (0.5 / D);
+    else
+      hpp[f] = (hpp[v[0]] + hpp[v[1]] + hpp[v[2]]) * (1.0 / 3.0);
   }
   for (int p : isolated_)
-    hp[p] = h0_particle_[p];
+    hpp[p] = h0_particle_[p];
 }
 
 } // namespace mesowall::dpd

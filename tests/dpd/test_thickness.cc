@@ -10,6 +10,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <ctime>
 #include <random>
 
 using namespace mesowall::dpd;
@@ -163,14 +164,17 @@ TEST(Thickness, TimingOnTheTable2Sheet) {
   const Positions x = perturbed(m, 0.01, 3);
   Eigen::VectorXd hp, ht;
   field.compute(x, hp, ht);
-  const int reps = 200;
+  const int reps = 500;
   const auto t0 = std::chrono::steady_clock::now();
+  const std::clock_t c0 = std::clock();
   for (int r = 0; r < reps; ++r)
     field.compute(x, hp, ht);
+  const double cpu_us = 1e6 * double(std::clock() - c0) / CLOCKS_PER_SEC / reps;
   const double us =
       std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count() /
       reps;
-  std::printf("ThicknessField::compute on %ld particles, %zu triangles: %.1f us per call\n",
-              static_cast<long>(m.X0.cols()), m.topology.triangles.size(), us);
+  std::printf("ThicknessField::compute on %ld particles, %zu triangles: %.1f us CPU (%.1f us "
+              "wall) per call\n",
+              static_cast<long>(m.X0.cols()), m.topology.triangles.size(), cpu_us, us);
   EXPECT_GT(hp.minCoeff(), 0.0);
 }

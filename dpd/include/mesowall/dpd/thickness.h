@@ -39,12 +39,14 @@ class ThicknessField {
 
  private:
   Eigen::Index n_particles_ = 0;
-  std::vector<int> tri_;        ///< 3 per triangle
-  Eigen::VectorXd area0_;       ///< A_t0
-  Eigen::VectorXd h0_t_;        ///< h_t0
-  Eigen::VectorXd h0A0_;        ///< h_t0 A_t0
-  Eigen::VectorXd h0_particle_; ///< fallback for isolated particles
-  std::vector<int> inc_start_;  ///< CSR: particle -> triangles (matrix particles only)
+  std::vector<int> tri_;           ///< 3 per triangle
+  Eigen::VectorXd area0_;          ///< A_t0
+  Eigen::VectorXd h0_t_;           ///< h_t0
+  Eigen::VectorXd h0A0_;           ///< h_t0 A_t0
+  Eigen::VectorXd h0_particle_;    ///< fallback for isolated particles
+  std::vector<int> mean_particle_; ///< particles in at least one triangle
+  std::vector<double> inv_count_;  ///< 1 / (number of their triangles)
+  std::vector<int> inc_start_;     ///< CSR: mean_particle_[q] -> its triangles
   std::vector<int> inc_tri_;
   std::vector<int> fibre_particle_; ///< per binding
   std::vector<int> fibre_vertex_;   ///< 3 per binding
