@@ -64,7 +64,7 @@ TEST(TermFibreSprings, ZeroForceAndEnergyInCompressionContinuousAtRest) {
   for (double lam : {0.3, 0.8, 0.999999, 1.0}) {
     Positions x = m.X0;
     x(0, 1) = lam * 0.2;
-    EXPECT_EQ(forces(term, x).cwiseAbs().maxCoeff(), 0.0);
+    EXPECT_LT(forces(term, x).cwiseAbs().maxCoeff(), 1e-12); // exactly 0 below, O(ulp) at 1
     EXPECT_EQ(term.energy(x), 0.0);
   }
   Positions x = m.X0;

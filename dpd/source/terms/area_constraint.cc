@@ -57,13 +57,16 @@ double AreaConstraint::energy(const Positions& x) const {
 }
 
 void AreaConstraint::add_forces(const Positions& x, Positions& f) const {
-  Vector3d g[3];
   for (std::size_t t = 0; t < tri_.size(); ++t) {
     const auto& v = tri_[t];
-    const double a = terms::triangle_area_gradient(x.col(v[0]), x.col(v[1]), x.col(v[2]), g);
-    const double dua = k_a_ * h_[t] * (a - a0_[t]) / a0_[t];
-    for (int k = 0; k < 3; ++k)
-      f.col(v[k]) -= dua * g[k];
+    const Vector3d p0 = x.col(v[0]), p1 = x.col(v[1]), p2 = x.col(v[2]);
+    const Vector3d n = (p1 - p0).cross(p2 - p0);
+    const double nn = n.norm();
+    // f_k = -dU/dA (n x e_k)/(2|n|), dU/dA = k_a h_t (A - A0)/A0, A = |n|/2
+    const double k = -k_a_ * h_[t] * (0.5 * nn - a0_[t]) / (a0_[t] * 2.0 * nn);
+    f.col(v[0]) += k * n.cross(p2 - p1);
+    f.col(v[1]) += k * n.cross(p0 - p2);
+    f.col(v[2]) += k * n.cross(p1 - p0);
   }
 }
 

@@ -112,15 +112,19 @@ double FibreSprings::energy(const Positions& x) const {
 }
 
 void FibreSprings::add_forces(const Positions& x, Positions& f) const {
-  double phi, d1, d2;
+  constexpr double cap = exponent_cap();
+  static const double ec = std::exp(cap);
   for (std::size_t b = 0; b < bonds_.size(); ++b) {
     const int i = bonds_[b][0], j = bonds_[b][1];
     const Vector3d d = x.col(i) - x.col(j);
-    const double l = d.norm();
-    if (l * inv_l0_[b] <= 1.0)
+    // lambda^2 without a square root; slack bonds cost one dot product
+    const double lam2 = d.squaredNorm() * inv_l0_[b] * inv_l0_[b];
+    if (lam2 <= 1.0)
       continue;
-    law(l, inv_l0_[b], v0k1_[b], k2_[b], phi, d1, d2);
-    const Vector3d fi = (-d1 / l) * d;
+    const double e = lam2 - 1.0, s = k2_[b] * e * e;
+    const double g1 = s <= cap ? std::exp(s) : ec * (1.0 + (s - cap));
+    // phi'/l = 2 k1 V0 lambda E g'/(l0 l) = 2 k1 V0 E g' / l0^2
+    const Vector3d fi = (-2.0 * v0k1_[b] * inv_l0_[b] * inv_l0_[b] * e * g1) * d;
     f.col(i) += fi;
     f.col(j) -= fi;
   }

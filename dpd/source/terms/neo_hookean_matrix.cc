@@ -74,13 +74,17 @@ void NeoHookeanMatrix::add_forces(const Positions& x, Positions& f) const {
     f.col(i) += fi;
     f.col(j) -= fi;
   }
-  Vector3d g[3];
   for (std::size_t t = 0; t < tri_.size(); ++t) {
     const auto& v = tri_[t];
-    const double a = terms::triangle_area_gradient(x.col(v[0]), x.col(v[1]), x.col(v[2]), g);
-    const double dua = -2.0 * c_[t] / (a * a * a); // dU/dA
-    for (int k = 0; k < 3; ++k)
-      f.col(v[k]) -= dua * g[k];
+    const Vector3d p0 = x.col(v[0]), p1 = x.col(v[1]), p2 = x.col(v[2]);
+    const Vector3d n = (p1 - p0).cross(p2 - p0);
+    // f_k = -dU/dA dA/dx_k, dU/dA = -2c/A^3 = -16 c/|n|^3, dA/dx_k = n x e_k / (2|n|):
+    // f_k = 8 c / |n|^4 (n x e_k), no square root
+    const double nn2 = n.squaredNorm();
+    const double k = 8.0 * c_[t] / (nn2 * nn2);
+    f.col(v[0]) += k * n.cross(p2 - p1);
+    f.col(v[1]) += k * n.cross(p0 - p2);
+    f.col(v[2]) += k * n.cross(p1 - p0);
   }
 }
 

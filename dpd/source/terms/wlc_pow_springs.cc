@@ -56,6 +56,29 @@ inline void law(double l, double lmax, double a, double kp, double m, double& u,
   }
 }
 
+/// dU/dl only (the add_forces fast path): one sqrt outside, at most two divisions.
+inline double law_d1(double l, double inv_lmax, double a, double kp, double m) {
+  constexpr double xg = WlcPowSprings::guard_x();
+  const double x = l * inv_lmax;
+  double d1;
+  if (x <= xg) {
+    const double om = 1.0 / (1.0 - x);
+    d1 = a * (0.25 * om * om - 0.25 + x);
+  } else {
+    static const double wg = w_of(xg), dwg = dw_of(xg);
+    d1 = a * (wg + dwg * (x - xg));
+  }
+  if (m == 2.0) {
+    const double il = 1.0 / l;
+    d1 -= kp * il * il;
+  } else if (m == 1.0) {
+    d1 -= kp / l;
+  } else {
+    d1 -= kp * std::pow(l, -m);
+  }
+  return d1;
+}
+
 } // namespace
 
 WlcPowSprings::WlcPowSprings(const WallMesh& mesh, double mu0, double l_max_ratio, double m)
@@ -86,6 +109,7 @@ WlcPowSprings::WlcPowSprings(const WallMesh& mesh, double mu0, double l_max_rati
     springs_.push_back({e[0], e[1]});
     l0_.push_back(l0);
     lmax_.push_back(l_max_ratio * l0);
+    inv_lmax_.push_back(1.0 / (l_max_ratio * l0));
   }
   a_.assign(springs_.size(), 0.0);
   kp_.assign(springs_.size(), 0.0);
@@ -128,12 +152,11 @@ double WlcPowSprings::energy(const Positions& x) const {
 }
 
 void WlcPowSprings::add_forces(const Positions& x, Positions& f) const {
-  double u, d1, d2;
   for (std::size_t s = 0; s < springs_.size(); ++s) {
     const int i = springs_[s][0], j = springs_[s][1];
     const Vector3d d = x.col(i) - x.col(j);
     const double l = d.norm();
-    law(l, lmax_[s], a_[s], kp_[s], m_, u, d1, d2);
+    const double d1 = law_d1(l, inv_lmax_[s], a_[s], kp_[s], m_);
     const Vector3d fi = (-d1 / l) * d;
     f.col(i) += fi;
     f.col(j) -= fi;
