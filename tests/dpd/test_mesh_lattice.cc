@@ -3,6 +3,7 @@
 #include <mesowall/dpd/mesh/binding.h>
 #include <mesowall/dpd/mesh/fibre_lattice.h>
 #include <mesowall/dpd/mesh/sheet.h>
+#include <mesowall/dpd/mesh/wall.h>
 
 #include <gtest/gtest.h>
 
@@ -137,4 +138,30 @@ TEST(MeshLattice, PeriodicLocatorFindsPointsAcrossTheSeam) {
   const Eigen::Vector2d q = l.bary[0] * c[0][0] + l.bary[1] * c[0][1] + l.bary[2] * c[0][2];
   EXPECT_NEAR(q.x(), 1.05, 1e-14);
   EXPECT_NEAR(q.y(), 0.02, 1e-14);
+}
+
+TEST(MeshLattice, ResolvedGeometryIsTheGeneratedOne) {
+  GeometryConfig g;
+  g.kind = GeometryConfig::Kind::sheet;
+  g.width = 10;
+  g.length = 10;
+  g.l0 = 0.206;
+  FibreConfig f;
+  const GeometryConfig r = resolved_geometry(g);
+  EXPECT_NEAR(r.width, 49 * 0.206, 1e-12);
+  EXPECT_NEAR(r.length, 56 * 0.206 * std::sqrt(3.0) / 2, 1e-12);
+  const WallMesh m = make_wall(g, f);
+  EXPECT_NEAR(m.X0.row(0).maxCoeff() - m.X0.row(0).minCoeff(), r.width, 1e-12);
+  EXPECT_NEAR(m.X0.row(1).maxCoeff() - m.X0.row(1).minCoeff(), r.length, 1e-12);
+  // Resolving twice changes nothing; the resolved geometry generates the same mesh.
+  EXPECT_EQ(resolved_geometry(r).width, r.width);
+  EXPECT_EQ(make_wall(r, f).X0.cols(), m.X0.cols());
+  GeometryConfig t; // tube defaults: R = 4.745, l0 = 1.485, length 10
+  t.length = 1.0;
+  t.radius = 0.191;
+  t.l0 = 0.04277;
+  const GeometryConfig rt = resolved_geometry(t);
+  const WallMesh mt = make_wall(t, f);
+  EXPECT_NEAR(mt.X0.row(2).maxCoeff(), rt.length, 1e-12);
+  EXPECT_EQ(mt.n_matrix_particles(), 28 * 28); // 1 mm: 27 ring spacings
 }
