@@ -121,3 +121,53 @@ TEST(TermNeoHookean, CheckReportsCollapsedTriangle) {
   ASSERT_TRUE(msg.has_value());
   EXPECT_NE(msg->find("triangle 0"), std::string::npos) << *msg;
 }
+
+TEST(TermNeoHookean, ExactWithPerTriangleThickness) {
+  WallMesh m = make_lattice(6, 6, 1.0, h0);
+  perturb_reference(m, 0.15, 2);
+  randomize_thickness(m, 0.4, 3);
+  NeoHookeanMatrix term(m, mu0);
+  double a0h0 = 0.0;
+  for (std::size_t t = 0; t < m.topology.triangles.size(); ++t) {
+    const auto& v = m.topology.triangles[t];
+    a0h0 += m.triangle_h0[static_cast<Eigen::Index>(t)] * 0.5 *
+            (m.X0.col(v[1]) - m.X0.col(v[0])).cross(m.X0.col(v[2]) - m.X0.col(v[0])).norm();
+  }
+  for (double l1 : {0.5, 1.7})
+    for (double l2 : {0.6, 1.9}) {
+      const double ref = 0.5 * mu0 * a0h0 * (l1 * l1 + l2 * l2 + 1.0 / (l1 * l1 * l2 * l2) - 3.0);
+      const double e = term.energy(deform(m.X0, l1, l2, 0.4, Eigen::Matrix3d::Identity()));
+      EXPECT_NEAR(e, ref, 1e-10 * std::abs(ref));
+    }
+}
+
+TEST(TermNeoHookean, VirialMembraneStressIsIncompressibleNeoHookeanAtFiniteStretch) {
+  // Cauchy-Born: on the interior window of a regular lattice under x = F X with
+  // F = diag(l1, l2), -virial / current area = membrane tension mu0 h0 l3 (l_i^2 - l3^2),
+  // l3 = 1/(l1 l2) (incompressible plane-stress neo-Hookean, sigma_ii h with h = h0 l3).
+  const double a = 0.3;
+  WallMesh m = make_lattice(20, 20, a, h0);
+  NeoHookeanMatrix term(m, mu0);
+  const double xmax = m.X0.row(0).maxCoeff(), ymax = m.X0.row(1).maxCoeff();
+  Eigen::VectorXd w = Eigen::VectorXd::Zero(m.X0.cols());
+  int n_w = 0;
+  for (Eigen::Index i = 0; i < m.X0.cols(); ++i)
+    if (m.X0(0, i) > 0.3 * xmax && m.X0(0, i) < 0.7 * xmax && m.X0(1, i) > 0.3 * ymax &&
+        m.X0(1, i) < 0.7 * ymax) {
+      w[i] = 1.0;
+      ++n_w;
+    }
+  for (double l1 : {0.7, 1.0, 1.5})
+    for (double l2 : {0.8, 1.3, 2.0}) {
+      const Positions x = Eigen::Vector3d(l1, l2, 1.0).asDiagonal() * m.X0;
+      Eigen::Matrix3d v = Eigen::Matrix3d::Zero();
+      term.add_virial(x, w, v);
+      const double area = n_w * std::sqrt(3.0) / 2.0 * a * a * l1 * l2;
+      const double l3 = 1.0 / (l1 * l2);
+      const double t1 = mu0 * h0 * l3 * (l1 * l1 - l3 * l3);
+      const double t2 = mu0 * h0 * l3 * (l2 * l2 - l3 * l3);
+      EXPECT_NEAR(-v(0, 0) / area, t1, 1e-10 * mu0 * h0) << l1 << " " << l2;
+      EXPECT_NEAR(-v(1, 1) / area, t2, 1e-10 * mu0 * h0) << l1 << " " << l2;
+      EXPECT_NEAR(v(0, 1), 0.0, 1e-10 * mu0 * h0 * area);
+    }
+}
