@@ -156,6 +156,33 @@ PeelScene build_peel_scene(const PeelConfig& c, std::uint64_t seed) {
       if (v < nm)
         area[static_cast<std::size_t>(v)] += A / 3.0;
   }
+  // pre-crack length snapped to the nearest matrix row (the fold line passes through vertices)
+  double a0 = c.precrack_length;
+  {
+    double best = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < nm; ++i) {
+      const double y = one.X0(1, i) - ymin;
+      if (std::abs(y - c.precrack_length) < std::abs(best - c.precrack_length))
+        best = y;
+    }
+    if (c.precrack_length > 0.0)
+      a0 = best;
+  }
+  ps.precrack_length = a0;
+  Positions x_init = m.X0; // the reference stays flat; the start configuration is folded
+  if (c.fold_precrack && a0 > 0.0) {
+    // fold each flap by 90 degrees about the row y = a0: layer 1 up, layer 0 down (isometric,
+    // since no triangle straddles the fold row)
+    for (int layer = 0; layer < 2; ++layer)
+      for (int i = 0; i < n1; ++i) {
+        const int k = map(layer, i);
+        const double y = one.X0(1, i) - ymin;
+        if (y < a0) {
+          x_init(1, k) = ymin + a0;
+          x_init(2, k) = layer * spacing + (layer == 1 ? 1.0 : -1.0) * (a0 - y);
+        }
+      }
+  }
   // bonds between matching matrix particles outside the pre-crack; draws indexed by particle
   const auto kdraw = draw_positive_normal(static_cast<std::size_t>(nm), c.k_mm_mean, c.k_mm_sd,
                                           c.truncation, c.clamp_fraction, seed, 1);
@@ -164,7 +191,7 @@ PeelScene build_peel_scene(const PeelConfig& c, std::uint64_t seed) {
   std::vector<double> rest, kk, lc;
   for (int i = 0; i < nm; ++i) {
     const double y = one.X0(1, i) - ymin;
-    if (y < c.precrack_length - 1e-9 * c.l0) {
+    if (y < a0 - 1e-9 * c.l0) {
       ps.precrack_area += area[static_cast<std::size_t>(i)];
       continue;
     }
@@ -179,7 +206,7 @@ PeelScene build_peel_scene(const PeelConfig& c, std::uint64_t seed) {
   // particles
   Particles& p = ps.scene.particles;
   p.resize(n);
-  p.x = m.X0;
+  p.x = x_init;
   p.thickness = m.h0;
   p.kind = m.kind;
   p.layer = m.layer;
@@ -258,7 +285,20 @@ PeelRun run_peel_seed(const PeelConfig& c, std::uint64_t seed, const PeelRunOpti
   }
   pairs = DpdPairForces(all_pairs(ps), gamma, c.temperature_kBT, seed, c.n_pair_threads);
   run.gamma = gamma;
+  // transverse wave speed of an arm at the energy-balance tension
+  double mean_area = 0.0;
+  for (double a : ps.bond_area)
+    mean_area += a / std::max<std::size_t>(1, ps.bond_area.size());
+  const double g_est = mean_area > 0.0 ? 0.5 * c.k_mm_mean * c.l_crit_mean * c.l_crit_mean / mean_area : 0.0;
+  const double rho_a = mass * ps.n_particles_per_layer / (ps.width * ps.length);
+  const double c_t = std::sqrt(0.5 * g_est / rho_a);
+  run.wave_speed_estimate = c_t;
+  const double drag = c.drag >= 0.0 ? c.drag : c.drag_factor * c_t / ps.length;
+  const double grip_drag = c.grip_drag >= 0.0 ? c.grip_drag : c.grip_drag_factor * c_t / ps.length;
+  run.drag = drag;
   double v = c.pull_velocity;
+  if (!(v > 0.0) && c.quasi_static_ratio > 0.0)
+    v = c.quasi_static_ratio * c_t;
   if (!(v > 0.0)) {
     const double travel = c.travel_per_step > 0.0 ? c.travel_per_step : c.l_crit_mean / 50.0;
     v = travel / dt0;
@@ -272,9 +312,19 @@ PeelRun run_peel_seed(const PeelConfig& c, std::uint64_t seed, const PeelRunOpti
   drives[1].velocity = Eigen::Vector3d(0.0, 0.0, v);
   if (c.grips_slide_in_y)
     drives[0].prescribed = drives[1].prescribed = {true, false, true};
+  if (c.hold_tail_in_y) {
+    for (int layer = 0; layer < 2; ++layer) {
+      RigidDrive tail;
+      tail.particles = ps.scene.mesh.topology.groups.at("layer" + std::to_string(layer) + "_y_max");
+      tail.prescribed = {false, true, false};
+      drives.push_back(tail);
+    }
+  }
   VerletOptions vo;
   vo.time_step = c.time_step;
   vo.safety = c.time_step_safety;
+  vo.drag = drag;
+  vo.drive_drag = grip_drag;
   VelocityVerlet vv(ps.scene, &pairs, drives, vo);
 
   double broken_area = 0.0;
@@ -294,7 +344,7 @@ PeelRun run_peel_seed(const PeelConfig& c, std::uint64_t seed, const PeelRunOpti
   };
   vv.initialize();
 
-  const double full_travel_estimate = std::max(c.length - c.precrack_length, c.l0) + c.release_travel;
+  const double full_travel_estimate = std::max(ps.length - ps.precrack_length, c.l0) + c.release_travel;
   const double end_travel = c.end_displacement > 0.0 ? c.end_displacement : full_travel_estimate;
   const int n_rows = std::max(2, c.n_output_rows);
   const double row_travel = end_travel / n_rows;

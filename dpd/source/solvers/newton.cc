@@ -1,6 +1,10 @@
 #include <mesowall/dpd/solvers/equilibrium.h>
 
+#include <mesowall/dpd/terms/luminal_pressure.h>
+#include <mesowall/dpd/terms/term_geometry.h>
+
 #include <Eigen/SparseCholesky>
+#include <Eigen/SparseLU>
 
 #include <cmath>
 #include <iostream>
@@ -9,6 +13,9 @@
 namespace mesowall::dpd {
 
 namespace {
+
+using terms::cross_matrix;
+using terms::push_block;
 
 /// Force-residual 2-norm over the free DOFs of f.
 double free_norm(const Positions& f, const Constraints& c) {
@@ -24,6 +31,28 @@ std::string at_iteration(int it, const std::string& what) {
   std::ostringstream s;
   s << "iteration " << it << ": " << what;
   return s.str();
+}
+
+/// Full (non-symmetric) load stiffness K = -df/dx of the luminal pressure face forces
+/// f_i = P_eff/6 (x2 - x1) x (x3 - x1) on each vertex of a triangle (P_eff frozen):
+/// df/dx1 = P_eff/6 [x3 - x2]x, df/dx2 = -P_eff/6 [x3 - x1]x, df/dx3 = P_eff/6 [x2 - x1]x.
+void add_pressure_jacobian(const LuminalPressure& term, const WallMesh& mesh, const Positions& x,
+                           Triplets& t) {
+  const auto& tris = mesh.topology.triangles;
+  for (std::size_t k = 0; k < tris.size(); ++k) {
+    const auto& v = tris[k];
+    const double c = term.pressure() * term.ratio(k) / 6.0;
+    if (c == 0.0)
+      continue;
+    const Eigen::Vector3d x1 = x.col(v[0]), x2 = x.col(v[1]), x3 = x.col(v[2]);
+    const Eigen::Matrix3d d[3] = {c * cross_matrix(x3 - x2), -c * cross_matrix(x3 - x1),
+                                  c * cross_matrix(x2 - x1)};
+    for (int a = 0; a < 3; ++a)     // force on vertex a (the same for all three)
+      for (int b = 0; b < 3; ++b) { // derivative with respect to vertex b
+        const Eigen::Matrix3d kblk = -d[b];
+        push_block(t, v[a], v[b], kblk);
+      }
+  }
 }
 
 } // namespace
@@ -71,6 +100,7 @@ SolveReport NewtonSolver::solve(Scene& scene, const Constraints& constraints) {
   SpMat K(n_free, n_free), Ks(n_free, n_free), shift(n_free, n_free);
   shift.setIdentity();
   Eigen::SimplicialLDLT<SpMat> ldlt;
+  Eigen::SparseLU<SpMat, Eigen::COLAMDOrdering<int>> lu;
   Eigen::VectorXd rhs(n_free), dx(n_free);
   Positions x0(3, n), ftrial(3, n);
   double mu = 0.0; // Levenberg-Marquardt shift, kept between iterations and relaxed on success
@@ -84,9 +114,16 @@ SolveReport NewtonSolver::solve(Scene& scene, const Constraints& constraints) {
     }
     // Hessian of the free DOFs.
     triplets.clear();
-    for (const auto& term : scene.terms)
-      if (term->has_hessian())
+    bool symmetric = true;
+    for (const auto& term : scene.terms) {
+      if (const auto* lp = dynamic_cast<const LuminalPressure*>(term.get());
+          lp && options_.full_pressure_jacobian) {
+        add_pressure_jacobian(*lp, scene.mesh, p.x, triplets);
+        symmetric = false;
+      } else if (term->has_hessian()) {
         term->add_hessian(p.x, triplets);
+      }
+    }
     reduced.clear();
     reduced.reserve(triplets.size() + static_cast<std::size_t>(n_free));
     for (const auto& t : triplets) {
@@ -110,6 +147,20 @@ SolveReport NewtonSolver::solve(Scene& scene, const Constraints& constraints) {
     bool factored = false;
     for (int attempt = 0; attempt < 30; ++attempt) {
       Ks = mu > 0.0 ? SpMat(K + mu * shift) : K;
+      if (!symmetric) {
+        lu.analyzePattern(Ks);
+        lu.factorize(Ks);
+        ++report.n_factorizations;
+        if (lu.info() == Eigen::Success) {
+          dx = lu.solve(rhs);
+          if (dx.allFinite() && dx.dot(rhs) > 0.0) {
+            factored = true;
+            break;
+          }
+        }
+        mu = mu > 0.0 ? 10.0 * mu : 1e-10 * diag_scale;
+        continue;
+      }
       if (!analyzed || Ks.nonZeros() != last_nnz) {
         ldlt.analyzePattern(Ks);
         analyzed = true;
@@ -154,7 +205,7 @@ SolveReport NewtonSolver::solve(Scene& scene, const Constraints& constraints) {
         last_reject = "non-finite energy";
         continue;
       }
-      if (e <= energy - 1e-4 * alpha * slope) {
+      if (scene.conservative && e <= energy - 1e-4 * alpha * slope) {
         accepted = true;
         break;
       }

@@ -50,6 +50,10 @@ double VelocityVerlet::stable_time_step() const {
     if (g > 0.0)
       dt = std::min(dt, 2.0 * m_min_ / g);
   }
+  if (opt_.drag > 0.0)
+    dt = std::min(dt, 2.0 / opt_.drag);
+  if (opt_.drive_drag > 0.0)
+    dt = std::min(dt, 2.0 / opt_.drive_drag);
   return dt;
 }
 
@@ -80,16 +84,34 @@ double VelocityVerlet::shadow_term() const {
   return -dt_ * dt_ * s;
 }
 
+void VelocityVerlet::drag_forces(const Positions& v) {
+  const Particles& p = scene_.particles;
+  fg_.setZero(3, p.size());
+  if (!(opt_.drag > 0.0) && !(opt_.drive_drag > 0.0))
+    return;
+  for (Eigen::Index i = 0; i < p.size(); ++i) {
+    const int g = drive_of_[static_cast<std::size_t>(i)];
+    if (g < 0) {
+      fg_.col(i) = -opt_.drag * p.mass[i] * v.col(i);
+    } else {
+      for (int c = 0; c < 3; ++c)
+        if (!drives_[static_cast<std::size_t>(g)].prescribed[static_cast<std::size_t>(c)])
+          fg_(c, i) = -opt_.drive_drag * p.mass[i] * v(c, i);
+    }
+  }
+}
+
 void VelocityVerlet::evaluate(double& potential) {
   Particles& p = scene_.particles;
   potential = scene_.compute_forces();
+  drag_forces(v_pred_);
   if (pairs_) {
     pairs_->compute(p.x, v_pred_, step_, dt_, fd_, fr_);
-    ftot_ = p.f + fd_ + fr_;
+    ftot_ = p.f + fd_ + fr_ + fg_;
   } else {
     fd_.setZero(3, p.size());
     fr_.setZero(3, p.size());
-    ftot_ = p.f;
+    ftot_ = p.f + fg_;
   }
 }
 
@@ -174,6 +196,7 @@ void VelocityVerlet::step() {
   x_old_ = p.x;
   fd_old_ = fd_;
   fr_old_ = fr_;
+  fg_old_ = fg_;
   ftot_old_ = ftot_;
   // half kick + drift
   kick_drives(0.5 * dt, ftot_);
@@ -200,11 +223,12 @@ void VelocityVerlet::step() {
   v_pred_ = p.v;
   for (Eigen::Index i = 0; i < n; ++i)
     if (!driven_[static_cast<std::size_t>(i)])
-      v_pred_.col(i) += (0.5 * dt / p.mass[i]) * (p.f.col(i) + fd_old_.col(i) + fr_old_.col(i));
+      v_pred_.col(i) += (0.5 * dt / p.mass[i]) *
+                        (p.f.col(i) + fd_old_.col(i) + fr_old_.col(i) + fg_old_.col(i));
   for (std::size_t g = 0; g < drives_.size(); ++g) {
     Eigen::Vector3d fg = Eigen::Vector3d::Zero();
     for (int i : drives_[g].particles)
-      fg += p.f.col(i) + fd_old_.col(i) + fr_old_.col(i);
+      fg += p.f.col(i) + fd_old_.col(i) + fr_old_.col(i) + fg_old_.col(i);
     Eigen::Vector3d vg = vel_[g];
     for (int c = 0; c < 3; ++c)
       if (!drives_[g].prescribed[static_cast<std::size_t>(c)])
@@ -212,11 +236,12 @@ void VelocityVerlet::step() {
     for (int i : drives_[g].particles)
       v_pred_.col(i) = vg;
   }
+  drag_forces(v_pred_);
   if (pairs_) {
     pairs_->compute(p.x, v_pred_, step_, dt, fd_, fr_);
-    ftot_ = p.f + fd_ + fr_;
+    ftot_ = p.f + fd_ + fr_ + fg_;
   } else {
-    ftot_ = p.f;
+    ftot_ = p.f + fg_;
   }
   // second half kick
   for (Eigen::Index i = 0; i < n; ++i)
@@ -224,11 +249,12 @@ void VelocityVerlet::step() {
       p.v.col(i) += (0.5 * dt / p.mass[i]) * ftot_.col(i);
   kick_drives(0.5 * dt, ftot_);
   // audit: trapezoidal works over the displacement of the step
-  double wd = 0.0, wr = 0.0, wdrive = 0.0;
+  double wd = 0.0, wr = 0.0, wdrive = 0.0, wg = 0.0;
   for (Eigen::Index i = 0; i < n; ++i) {
     const Eigen::Vector3d dx = p.x.col(i) - x_old_.col(i);
     wd += 0.5 * (fd_old_.col(i) + fd_.col(i)).dot(dx);
     wr += 0.5 * (fr_old_.col(i) + fr_.col(i)).dot(dx);
+    wg += 0.5 * (fg_old_.col(i) + fg_.col(i)).dot(dx);
     if (driven_[static_cast<std::size_t>(i)]) {
       const RigidDrive& d = drives_[static_cast<std::size_t>(drive_of_[static_cast<std::size_t>(i)])];
       for (int c = 0; c < 3; ++c)
@@ -237,6 +263,7 @@ void VelocityVerlet::step() {
     }
   }
   audit_.dissipated -= wd;
+  audit_.drag_dissipated -= wg;
   audit_.random_work += wr;
   audit_.drive_work += wdrive;
   audit_.potential = u;

@@ -35,6 +35,9 @@ class Scene {
   /// force residual is measured against (solvers/residual.h), so that an unloaded step is judged
   /// against the elastic force of a unit strain of one cell instead of zero.
   double force_unit = 1.0;
+  /// False when a follower load without a work potential is active (luminal pressure on an open
+  /// tube): the Newton line search then judges steps by the force residual only.
+  bool conservative = true;
   /// The configuration the scene was built from (empty for hand-made scenes).
   SceneConfig config;
 

@@ -101,7 +101,7 @@ struct FeMeshProblem {
 
 /// Result of an FE run (identical on every rank).
 struct FeRun {
-  /// Tube: P_kPa (or F_mN), lambda_theta (r(R)/R), lambda_z, outer_diameter_mm (2 r_out),
+  /// Tube: P_kPa (or F_mN), lambda_theta ((r_in + r_out) / 2R, as the thick wall), lambda_z, outer_diameter_mm (2 r_out),
   /// r_in_mm, axial_force_mN (closed-vessel applied force f = N_wall − π r_in² P),
   /// wall_axial_force_mN (N_wall), thickness_mm, newton_iterations, step_seconds.
   /// Sheet: F_mN, lambda_x, lambda_y, thickness_mm, newton_iterations, step_seconds.

@@ -33,6 +33,7 @@ struct PeelScene {
   std::vector<double> bond_area;          ///< reference interface area of each bond (mm^2)
   std::vector<double> bond_y;             ///< reference y of each bond (mm)
   double precrack_area = 0.0;             ///< interface area without bonds (mm^2)
+  double precrack_length = 0.0;           ///< actual (row-snapped) unbonded length (mm)
   double width = 0.0;                     ///< actual width (mm)
   double length = 0.0;                    ///< actual length (mm)
   int n_matrix_per_layer = 0;
@@ -63,7 +64,8 @@ struct PeelRun {
   int max_broken_in_one_step = 0;
   double time_step = 0.0;           ///< s (last)
   double max_step_ratio = 0.0;      ///< largest dt / stable limit seen
-  double particle_mass = 0.0, gamma = 0.0, pull_velocity = 0.0;
+  double particle_mass = 0.0, gamma = 0.0, pull_velocity = 0.0, drag = 0.0;
+  double wave_speed_estimate = 0.0;  ///< c_t of the arms at the energy-balance tension (mm/s)
   double max_kinetic_fraction = 0.0; ///< max over output rows of K / drive work (after 10% travel)
   double wall_seconds = 0.0;
   long n_particles = 0;

@@ -52,7 +52,11 @@ struct PeelConfig {
   enum class Truncation { resample, clamp };
   Truncation truncation = Truncation::resample;
   double clamp_fraction = 1e-3;  ///< used by Truncation::clamp
-  double precrack_length = 0.75; ///< unbonded length at the pulled edge (mm): the initial gap
+  /// Unbonded length at the pulled edge (mm), snapped to the nearest matrix row. With
+  /// fold_precrack the two unbonded flaps start folded apart at right angles (a T), so that the
+  /// pulled edges are 2 precrack_length + H/2 apart: 0.75 mm for the default 0.25 mm (paper's gap).
+  double precrack_length = 0.25;
+  bool fold_precrack = true;
 
   // ---- drive and dynamics ----
   /// Speed of each grip (mm/s), opposite directions along z; <= 0: travel_per_step / dt.
@@ -60,8 +64,23 @@ struct PeelConfig {
   /// Grips free to slide along y as rigid bodies (rollers: the arms hang straight from the front,
   /// the tail needs no drag); false: grips fully prescribed (fixed y and x).
   bool grips_slide_in_y = true;
-  /// Grip travel per time step (mm) when pull_velocity <= 0; <= 0: l_crit_mean / 50.
+  /// Grip travel per time step (mm) when pull_velocity <= 0 and quasi_static_ratio <= 0;
+  /// <= 0: l_crit_mean / 50.
   double travel_per_step = 0.0;
+  /// If > 0 (and pull_velocity <= 0): pull_velocity = quasi_static_ratio * c_t, with c_t =
+  /// sqrt(T / rho_A) the transverse wave speed of an arm under the energy-balance tension
+  /// T = G_est / 2, G_est = k_mm_mean l_crit_mean^2 / (2 A_bond), rho_A the mass per area.
+  double quasi_static_ratio = 0.0;
+  /// Lab-frame drag rate (1/s) on the free particles and the grips' free y motion, which damps
+  /// the swinging of the membrane arms (no bending stiffness); < 0: drag_factor * c_t / length.
+  double drag = -1.0;
+  double drag_factor = 2.0;     ///< used when drag < 0
+  /// Drag rate (1/s) on the grips' free y motion only; < 0: grip_drag_factor * c_t / length.
+  double grip_drag = -1.0;
+  double grip_drag_factor = 2.0; ///< used when grip_drag < 0
+  /// Hold the far (y_max) edge of each layer in y (a frictionless rail: free in x and z, as one
+  /// rigid body), so that the tail cannot slide and the roller grips follow the front.
+  bool hold_tail_in_y = true;
   double end_displacement = 0.0; ///< travel of each grip (mm); <= 0: until fully released
   /// Extra grip travel after the last bond broke (mm), so that the released layer is followed.
   double release_travel = 0.2;

@@ -30,6 +30,9 @@ struct EquilibriumOptions {
   double tolerance = 1e-8; ///< on the relative residual
   int max_iterations = 200;
   bool verbose = false;
+  /// Newton: use the full non-symmetric load stiffness of a LuminalPressure term (SparseLU)
+  /// instead of the symmetric part its add_hessian() gives (SimplicialLDLT).
+  bool full_pressure_jacobian = true;
 };
 
 /// Drives a scene to equilibrium at its current loads; fixed DOFs keep their values in x.
@@ -53,8 +56,9 @@ class EquilibriumSolver {
 
 /// Newton-Raphson on the total energy. Each iteration: refresh coefficients (update_state), sparse
 /// Hessian of the free DOFs from every term with has_hessian() (terms without one contribute
-/// nothing; the follower pressure term contributes what its add_hessian() gives), factorization
-/// with SimplicialLDLT; if it fails or D has a non-positive entry, a diagonal shift mu I is added
+/// nothing). The follower pressure load stiffness is included in full (non-symmetric, SparseLU
+/// with COLAMD ordering) unless options.full_pressure_jacobian is false (then its symmetric part,
+/// SimplicialLDLT); otherwise SimplicialLDLT. If the factorization fails or D has a non-positive entry, a diagonal shift mu I is added
 /// and increased tenfold until the factor is positive definite (Levenberg-Marquardt). Backtracking
 /// line search: a step length is accepted when every term's check() passes, the energy is finite
 /// and either the energy satisfies Armijo's condition or the force-residual norm decreases.

@@ -34,6 +34,7 @@ struct EnergyAudit {
   double drive_work = 0.0;        ///< work of the rigid drives, -sum f . dx over driven particles
   double random_work = 0.0;       ///< work of the DPD random forces
   double dissipated = 0.0;        ///< energy removed by the DPD dissipative forces (>= 0)
+  double drag_dissipated = 0.0;   ///< energy removed by the lab-frame drag (>= 0; 0 without drag)
   double broken = 0.0;            ///< energy held by bonds when they broke (as reported by the hook)
   double coefficient_work = 0.0;  ///< energy changes caused by update_state() at fixed positions
   /// The velocity-Verlet's exact discrete work-energy identity uses the shadow kinetic energy
@@ -42,7 +43,8 @@ struct EnergyAudit {
   /// Left-hand side minus right-hand side of the balance.
   double residual() const {
     return drive_work + random_work + coefficient_work -
-           (potential - potential0 + kinetic - kinetic0 + dissipated + broken + shadow);
+           (potential - potential0 + kinetic - kinetic0 + dissipated + drag_dissipated + broken +
+            shadow);
   }
 };
 
@@ -52,6 +54,12 @@ struct VerletOptions {
   double safety = 0.25;         ///< fraction of the stable limit used (automatic time step)
   int update_state_every = 0;   ///< call scene.update_state() every this many steps; 0: never
   int check_every = 100;        ///< stiffness / finiteness checks every this many steps
+  /// Lab-frame drag rate zeta (1/s): f_i = -zeta m_i v_i on free particles and on the free
+  /// components of drives (a relaxation device for quasi-static runs, not Galilean invariant:
+  /// its dissipation is tallied separately in the audit). 0: off.
+  double drag = 0.0;
+  /// Lab-frame drag rate (1/s) on the free components of drives only (damps a roller grip).
+  double drive_drag = 0.0;
 };
 
 /// Velocity-Verlet (DPD-VV: dissipative forces evaluated with a predicted velocity) for
@@ -106,12 +114,15 @@ class VelocityVerlet {
   double kinetic_energy() const;
   /// Total force on each particle of the last evaluation: conservative + dissipative + random.
   const Positions& total_force() const { return ftot_; }
+  /// Lab-frame drag rate (1/s).
+  double drag() const { return opt_.drag; }
   /// Name of the stiffest term at the last check.
   const std::string& stiffest_term() const { return stiffest_; }
   /// The rigid drives.
   const std::vector<RigidDrive>& drives() const { return drives_; }
 
  private:
+  void drag_forces(const Positions& v);
   void evaluate(double& potential);  // fc (particles.f), fd_, fr_, ftot_ at current x, v_pred_
   void check_state();
   double shadow_term() const;
@@ -122,6 +133,7 @@ class VelocityVerlet {
   VerletOptions opt_;
   std::vector<std::uint8_t> driven_;
   std::vector<int> drive_of_;
+  Positions fg_, fg_old_; ///< lab-frame drag forces
   Positions fd_, fr_, ftot_, x_old_, v_pred_, fd_old_, fr_old_, ftot_old_;
   double dt_ = 0.0;
   double m_min_ = 1.0;

@@ -1,0 +1,489 @@
+/// @file runner.cc
+/// @brief Runs the models of a case, maps their tables to the output contract, compares every
+/// pair and writes DIR/<case>/ atomically.
+
+#include "mesowall/compare/runner.h"
+
+#include "mesowall/compare/cauchy_born.h"
+#include "mesowall/compare/summary.h"
+#include "mesowall/continuum/fe/fe_problem.h"
+#include "mesowall/continuum/material/goh_material.h"
+#include "mesowall/continuum/membrane.h"
+#include "mesowall/continuum/thick_wall.h"
+#include "mesowall/dpd/run.h"
+
+#include <mpi.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <iomanip>
+#include <sstream>
+
+namespace mesowall::compare {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+/// Loads in the SPEC unit (kPa or mN) of the reported steps.
+std::vector<double> case_loads(const Case& c) {
+  return c.loads();
+}
+
+continuum::GohMembraneLaw goh_law(const Case& c) {
+  return continuum::GohMembraneLaw(continuum::GohMaterial(c.goh_parameters()), c.geometry.thickness,
+                                   c.is_tube() ? continuum::GohMembraneLaw::Frame::tube
+                                               : continuum::GohMembraneLaw::Frame::sheet);
+}
+
+/// The membrane equations along the case's load path with any law (loads of the axial-force
+/// protocol are end-ring forces of the open tube, as applied in the DPD run).
+Table membrane_sweep(const Case& c, const continuum::MembraneLaw& law) {
+  const double R = c.geometry.radius, H = c.geometry.thickness;
+  const auto loads = case_loads(c);
+  if (!c.is_tube())
+    return continuum::sweep_sheet(law, c.geometry.width, c.geometry.length, H, loads);
+  if (c.loading.protocol == Protocol::axial_force)
+    return continuum::sweep_tube_axial_force(law, R, H, c.loading.fixed_pressure_kPa, loads, false);
+  return continuum::sweep_tube_pressure(law, R, H, loads, c.loading.axial_stretch, false);
+}
+
+int column_or(const Table& t, std::initializer_list<const char*> names) {
+  for (const char* n : names)
+    if (int k = t.find(n); k >= 0)
+      return k;
+  return -1;
+}
+
+void fill_steps(ModelResult& r) {
+  r.n_steps = static_cast<int>(r.table.rows.size());
+}
+
+ModelResult run_membrane(const Case& c) {
+  ModelResult r;
+  r.model = Model::membrane;
+  const auto law = goh_law(c);
+  r.table = to_output_contract(c, r.model, membrane_sweep(c, law));
+  fill_steps(r);
+  return r;
+}
+
+ModelResult run_thickwall(const Case& c) {
+  ModelResult r;
+  r.model = Model::thickwall;
+  if (!c.is_tube()) {
+    r.status = "not_applicable";
+    r.message = "thick-wall reference exists for tubes only";
+    return r;
+  }
+  continuum::ThickWallTube tw(continuum::GohMaterial(c.goh_parameters()), c.geometry.radius,
+                              c.geometry.thickness, c.continuum.thick_wall_points);
+  r.n_quadrature_points = tw.n_points();
+  Table t = c.loading.protocol == Protocol::axial_force
+                ? tw.sweep_axial_force(c.loading.fixed_pressure_kPa, case_loads(c), false)
+                : tw.sweep_pressure(case_loads(c), c.loading.axial_stretch, false);
+  r.table = to_output_contract(c, r.model, std::move(t));
+  fill_steps(r);
+  return r;
+}
+
+ModelResult run_cauchy_born(const Case& c) {
+  ModelResult r;
+  r.model = Model::cauchy_born;
+  CauchyBornMembrane law(c);
+  r.n_particles = law.n_particles();
+  r.table = to_output_contract(c, r.model, membrane_sweep(c, law));
+  fill_steps(r);
+  return r;
+}
+
+ModelResult run_dpd(const Case& c) {
+  ModelResult r;
+  r.model = Model::dpd;
+  dpd::RunOptions o;
+  o.throw_on_failure = false;
+  const dpd::DpdRun run = dpd::run_quasi_static(c.to_scene_config(), o);
+  r.n_particles = run.n_particles;
+  const int np = c.n_preload_steps();
+  Table raw;
+  raw.columns = run.table.columns;
+  for (std::size_t i = static_cast<std::size_t>(np); i < run.table.rows.size(); ++i)
+    raw.rows.push_back(run.table.rows[i]);
+  for (std::size_t i = static_cast<std::size_t>(np); i < run.iterations_per_step.size(); ++i)
+    r.iterations.push_back(run.iterations_per_step[i]);
+  // The load column from the case's reported loads (row k <-> load k).
+  const auto loads = case_loads(c);
+  const std::string want = c.loading.protocol == Protocol::pressure ? "P_kPa" : "F_mN";
+  Table t;
+  t.columns.push_back(want);
+  for (const auto& col : raw.columns)
+    if (col != want)
+      t.columns.push_back(col);
+  for (std::size_t k = 0; k < raw.rows.size() && k < loads.size(); ++k) {
+    std::vector<double> row{loads[k]};
+    for (std::size_t j = 0; j < raw.columns.size(); ++j)
+      if (raw.columns[j] != want)
+        row.push_back(raw.rows[k][j]);
+    t.add_row(std::move(row));
+  }
+  r.table = to_output_contract(c, r.model, std::move(t));
+  fill_steps(r);
+  if (!run.completed) {
+    r.status = "failed";
+    r.message =
+        "DPD run stopped after " + std::to_string(r.n_steps) + " reported steps: " + run.failure;
+  }
+  return r;
+}
+
+ModelResult run_fe(const Case& c) {
+  ModelResult r;
+  r.model = Model::fe;
+  int mpi = 0;
+  MPI_Initialized(&mpi);
+  if (!mpi) {
+    r.status = "unavailable";
+    r.message = "MPI is not initialised (the FE runs inside the mesowall program)";
+    return r;
+  }
+  namespace fe = continuum::fe;
+  fe::FeSolverOptions opt;
+  opt.degree = c.continuum.fe_degree;
+  opt.bulk_modulus_ratio = c.continuum.fe_bulk_ratio;
+  const int scale = 1 << c.continuum.fe_refinement;
+  fe::FeRun run;
+  if (c.is_tube()) {
+    fe::FeTubeProblem p;
+    p.material = c.goh_parameters();
+    p.R = c.geometry.radius;
+    p.H = c.geometry.thickness;
+    p.refinement = c.continuum.fe_refinement;
+    p.n_radial = c.continuum.fe_n_radial_cells * scale;
+    p.n_circumferential = c.continuum.fe_n_circumferential_cells * scale;
+    p.options = opt;
+    if (c.loading.protocol == Protocol::axial_force) {
+      // The FE prescribes the closed-vessel force f; the case ramps the end-ring force N of
+      // the open tube. f = N − π r_in² P with r_in from the exact thick-wall solution, and the
+      // FE's own wall resultant becomes the load column below.
+      continuum::ThickWallTube tw(continuum::GohMaterial(c.goh_parameters()), p.R, p.H,
+                                  c.continuum.thick_wall_points);
+      p.axial_mode = fe::AxialMode::force;
+      p.sweep = fe::TubeSweep::axial_force;
+      p.pressure_kPa = c.loading.fixed_pressure_kPa;
+      for (double N : case_loads(c))
+        p.loads.push_back(tw.solve_wall_force(N, p.pressure_kPa).axial_force_closed);
+    } else {
+      p.axial_mode = c.loading.axial_stretch > 0 ? fe::AxialMode::stretch : fe::AxialMode::open;
+      p.lambda_z = c.loading.axial_stretch > 0 ? c.loading.axial_stretch : 1.0;
+      p.sweep = fe::TubeSweep::pressure;
+      p.loads = case_loads(c);
+    }
+    run = fe::solve_tube(p, MPI_COMM_WORLD);
+    if (c.loading.protocol == Protocol::axial_force) {
+      const int w = column_or(run.table, {"wall_axial_force_mN", "axial_force_wall_mN"});
+      if (w >= 0)
+        for (auto& row : run.table.rows)
+          row[0] = row[static_cast<std::size_t>(w)];
+    }
+  } else {
+    fe::FeSheetProblem p;
+    p.material = c.goh_parameters();
+    p.Lx = c.geometry.width;
+    p.Ly = c.geometry.length;
+    p.H = c.geometry.thickness;
+    p.forces_mN = case_loads(c);
+    p.n_cells = c.continuum.fe_n_axial_cells * scale;
+    p.options = opt;
+    run = fe::solve_sheet(p, MPI_COMM_WORLD);
+  }
+  r.n_dofs = run.n_dofs;
+  r.n_cells = run.n_cells;
+  r.iterations = run.newton_iterations;
+  r.table = to_output_contract(c, r.model, run.table);
+  fill_steps(r);
+  r.message = run.linear_solver;
+  return r;
+}
+
+std::string fmt_seconds(double s) {
+  std::ostringstream o;
+  o << std::fixed << std::setprecision(s < 10 ? 2 : 1) << s << " s";
+  return o.str();
+}
+
+} // namespace
+
+const ModelResult* CaseRun::find(Model m) const {
+  for (const auto& r : runs)
+    if (r.model == m)
+      return &r;
+  return nullptr;
+}
+
+Table to_output_contract(const Case& c, Model m, Table raw) {
+  if (raw.columns.empty())
+    return raw;
+  const std::string load = c.load_column();
+  // First column: the load in the case's unit.
+  if (raw.columns[0] == "P_kPa" && load == "P_mmHg") {
+    raw.columns[0] = "P_mmHg";
+    for (auto& row : raw.rows)
+      row[0] /= mmHg_in_kPa;
+  } else if (raw.columns[0] != load) {
+    raw.columns[0] = load;
+  }
+  if (!c.is_tube())
+    return raw;
+  // Axial force: closed-vessel f (SPEC §5) or the wall resultant (open-tube end-ring force).
+  const int af = raw.find("axial_force_mN");
+  if (af < 0)
+    return raw;
+  const auto a = static_cast<std::size_t>(af);
+  if (c.loading.closed_vessel_axial_force) {
+    const int closed = raw.find("axial_force_closed_mN");
+    if (closed >= 0) {
+      for (auto& row : raw.rows)
+        row[a] = row[static_cast<std::size_t>(closed)];
+    } else if (m != Model::fe) { // the FE's axial_force_mN already is f
+      const int rin = raw.find("r_in_mm");
+      for (auto& row : raw.rows) {
+        const double P = c.loading.protocol == Protocol::pressure
+                             ? (load == "P_mmHg" ? row[0] * mmHg_in_kPa : row[0])
+                             : c.loading.fixed_pressure_kPa;
+        const double r_in = rin >= 0 ? row[static_cast<std::size_t>(rin)] : std::nan("");
+        row[a] -= M_PI * r_in * r_in * P;
+      }
+    }
+  } else {
+    const int wall = column_or(raw, {"axial_force_wall_mN", "wall_axial_force_mN"});
+    if (wall >= 0)
+      for (auto& row : raw.rows)
+        row[a] = row[static_cast<std::size_t>(wall)];
+  }
+  return raw;
+}
+
+ModelResult run_model(const Case& c, Model m, const RunOptions&) {
+  const auto t0 = std::chrono::steady_clock::now();
+  ModelResult r;
+  r.model = m;
+  try {
+    switch (m) {
+    case Model::membrane:
+      r = run_membrane(c);
+      break;
+    case Model::thickwall:
+      r = run_thickwall(c);
+      break;
+    case Model::cauchy_born:
+      r = run_cauchy_born(c);
+      break;
+    case Model::dpd:
+      r = run_dpd(c);
+      break;
+    case Model::fe:
+      r = run_fe(c);
+      break;
+    }
+  } catch (const std::exception& e) {
+    r = ModelResult{};
+    r.model = m;
+    r.status = "failed";
+    r.message = e.what();
+  }
+  r.wall_seconds = seconds_since(t0);
+  return r;
+}
+
+CaseRun run_case(const Case& c, const RunOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  CaseRun out;
+  out.c = c;
+  std::vector<Model> models = options.models.empty() ? c.models : options.models;
+  // The reference first, so that pairs are "model against reference" where possible.
+  const Model ref = model_from_string(c.comparison.reference);
+  if (auto it = std::find(models.begin(), models.end(), ref); it != models.end())
+    std::rotate(models.begin(), it, it + 1);
+  for (Model m : models) {
+    ModelResult r = run_model(c, m, options);
+    if (options.progress) {
+      std::ostringstream o;
+      o << std::left << std::setw(22) << c.name << " " << std::setw(12) << to_string(m) << " "
+        << std::setw(15) << r.status << " " << std::right << std::setw(9)
+        << fmt_seconds(r.wall_seconds);
+      if (r.n_particles)
+        o << "  " << r.n_particles << " particles";
+      if (r.n_dofs)
+        o << "  " << r.n_dofs << " DoFs";
+      if (!r.ok() && !r.message.empty())
+        o << "  (" << r.message.substr(0, 160) << ")";
+      options.progress(o.str());
+    }
+    out.runs.push_back(std::move(r));
+  }
+  for (std::size_t i = 0; i < out.runs.size(); ++i)
+    for (std::size_t j = i + 1; j < out.runs.size(); ++j) {
+      const auto& b = out.runs[i];
+      const auto& a = out.runs[j];
+      if (a.table.rows.empty() || b.table.rows.empty())
+        continue;
+      PairComparison p{a.model, b.model, {}};
+      try {
+        p.difference = compare_tables(a.table, b.table,
+                                      {"iterations", "residual", "newton_iterations",
+                                       "step_seconds", "P_kPa", "F_mN", "n_evaluations"});
+      } catch (const std::exception&) {
+        continue;
+      }
+      out.pairs.push_back(std::move(p));
+    }
+  out.wall_seconds = seconds_since(t0);
+  if (options.write)
+    out.output_dir = write_case_outputs(out, options.out_dir);
+  return out;
+}
+
+std::string summary_json(const CaseRun& run) {
+  const Case& c = run.c;
+  JsonWriter w;
+  w.begin_object();
+  w.key("case").value(c.name);
+  w.key("file").value(c.file);
+  w.key("description").value(c.description);
+  w.key("load_column").value(c.load_column());
+  w.key("geometry").value(c.is_tube() ? "tube" : "sheet");
+  w.key("matrix_model")
+      .value(c.dpd.matrix_model == dpd::MatrixConfig::Model::wlc_pow ? "wlc_pow" : "neo_hookean");
+  w.key("wall_seconds").value(run.wall_seconds);
+  w.key("models").begin_object();
+  for (const auto& r : run.runs) {
+    w.key(to_string(r.model)).begin_object();
+    w.key("status").value(r.status);
+    if (!r.message.empty())
+      w.key("message").value(r.message);
+    w.key("csv").value(r.table.rows.empty() ? "" : to_string(r.model) + ".csv");
+    w.key("wall_seconds").value(r.wall_seconds);
+    if (r.n_particles)
+      w.key("n_particles").value(r.n_particles);
+    if (r.n_dofs)
+      w.key("n_dofs").value(r.n_dofs);
+    if (r.n_cells)
+      w.key("n_cells").value(r.n_cells);
+    if (r.n_quadrature_points)
+      w.key("n_quadrature_points").value(r.n_quadrature_points);
+    w.key("n_steps").value(r.n_steps);
+    if (!r.iterations.empty()) {
+      long total = 0;
+      for (int k : r.iterations)
+        total += k;
+      w.key(r.model == Model::fe ? "newton_iterations" : "iterations").value(r.iterations);
+      w.key("total_iterations").value(total);
+    }
+    w.end_object();
+  }
+  w.end_object();
+
+  // Per-pair differences.
+  w.key("comparisons").begin_array();
+  for (const auto& p : run.pairs) {
+    w.begin_object();
+    w.key("model").value(to_string(p.a));
+    w.key("reference").value(to_string(p.b));
+    w.key("load_column").value(p.difference.load_column);
+    w.key("load_range").value(std::vector<double>{p.difference.load_min, p.difference.load_max});
+    w.key("quantities").begin_object();
+    for (const auto& q : p.difference.quantities) {
+      w.key(q.quantity).begin_object();
+      w.key("max_abs").value(q.max_abs);
+      w.key("max_rel").value(q.max_rel);
+      w.key("max_rel_to_range").value(q.range > 0 ? q.max_abs / q.range : std::nan(""));
+      w.key("load_at_max_abs").value(q.load_at_max_abs);
+      w.key("n_points").value(q.n_points);
+      w.end_object();
+    }
+    w.end_object();
+    w.end_object();
+  }
+  w.end_array();
+
+  // Tolerance checks against the case's reference (informative; the tests decide).
+  w.key("tolerance").begin_object();
+  w.key("reference").value(c.comparison.reference);
+  w.key("relative").value(c.comparison.relative_tolerance);
+  w.key("absolute").value(c.comparison.absolute_tolerance);
+  w.key("checks").begin_array();
+  std::vector<std::pair<std::string, bool>> quantities;
+  try {
+    quantities = compared_quantities(c);
+  } catch (const std::exception&) {
+  }
+  const Model ref = model_from_string(c.comparison.reference);
+  for (const auto& p : run.pairs) {
+    if (p.b != ref)
+      continue;
+    for (const auto& [name, by_range] : quantities) {
+      const QuantityDifference* q = p.difference.find(name);
+      if (!q)
+        continue;
+      const double err =
+          by_range ? (q->range > 0 ? q->max_abs / q->range : q->max_abs) : q->max_rel;
+      const bool pass =
+          err <= c.comparison.relative_tolerance ||
+          (c.comparison.absolute_tolerance > 0 && q->max_abs <= c.comparison.absolute_tolerance);
+      w.begin_object();
+      w.key("model").value(to_string(p.a));
+      w.key("quantity").value(name);
+      w.key("error").value(err);
+      w.key("normalised_by").value(by_range ? "range" : "value");
+      w.key("pass").value(pass);
+      w.end_object();
+    }
+  }
+  w.end_array();
+  w.end_object();
+  w.end_object();
+  return w.str();
+}
+
+std::string write_case_outputs(const CaseRun& run, const std::string& out_dir) {
+  const fs::path dir = fs::path(out_dir) / run.c.name;
+  const fs::path tmp =
+      fs::path(out_dir) / ("." + run.c.name + ".tmp-" + std::to_string(::getpid()));
+  std::error_code ec;
+  fs::create_directories(out_dir, ec);
+  if (ec)
+    throw std::runtime_error("cannot create " + out_dir + ": " + ec.message());
+  fs::remove_all(tmp, ec);
+  fs::create_directories(tmp, ec);
+  if (ec)
+    throw std::runtime_error("cannot create " + tmp.string() + ": " + ec.message());
+  for (const auto& r : run.runs)
+    if (!r.table.rows.empty())
+      r.table.write_csv((tmp / (to_string(r.model) + ".csv")).string());
+  write_file_atomically((tmp / "summary.json").string(), summary_json(run));
+  // Replace the previous results of this case in one step (as far as the file system allows).
+  const fs::path old =
+      fs::path(out_dir) / ("." + run.c.name + ".old-" + std::to_string(::getpid()));
+  if (fs::exists(dir)) {
+    fs::remove_all(old, ec);
+    fs::rename(dir, old, ec);
+    if (ec)
+      throw std::runtime_error("cannot move the previous " + dir.string() +
+                               " aside: " + ec.message());
+  }
+  fs::rename(tmp, dir, ec);
+  if (ec)
+    throw std::runtime_error("cannot rename " + tmp.string() + " to " + dir.string() + ": " +
+                             ec.message());
+  fs::remove_all(old, ec);
+  return dir.string();
+}
+
+} // namespace mesowall::compare

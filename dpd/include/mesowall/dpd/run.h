@@ -1,0 +1,57 @@
+#pragma once
+/// @file run.h
+/// @brief Quasi-static run of a SceneConfig along its load path: DpdRun with the SPEC §6 table.
+
+#include <mesowall/common/table.h>
+#include <mesowall/dpd/scene.h>
+#include <mesowall/dpd/solvers/constraints.h>
+#include <mesowall/dpd/solvers/load_stepping.h>
+
+#include <string>
+#include <vector>
+
+namespace mesowall::dpd {
+
+/// Options of run_quasi_static beyond the SceneConfig.
+struct RunOptions {
+  std::string vtk_directory;     ///< if not empty: particles_NNNN.vtu, bonds_NNNN.vtp, *.pvd
+  bool verbose = false;          ///< progress lines on stderr (also if config.solver.verbose)
+  int max_cuts = 8;              ///< load-step cutting: smallest increment 2^-max_cuts
+  bool throw_on_failure = true;  ///< false: return the converged rows, completed = false
+};
+
+/// Result of a quasi-static run.
+struct DpdRun {
+  /// Tube: P_kPa (or F_mN first when only the axial force varies), lambda_theta, lambda_z,
+  /// outer_diameter_mm, r_in_mm, thickness_mm, axial_force_mN, axial_force_closed_mN,
+  /// iterations, residual. Sheet: F_mN, lambda_x, lambda_y, thickness_mm, iterations, residual.
+  /// One row per converged load step.
+  Table table;
+  double wall_seconds = 0.0;
+  long n_particles = 0;
+  int n_matrix_particles = 0, n_fibre_particles = 0;
+  std::vector<int> iterations_per_step; ///< summed over sub-steps of each load step
+  std::vector<int> cuts_per_step;       ///< failed attempts that were cut
+  std::string method;                   ///< "newton" or "fire"
+  std::string terms;                    ///< term list
+  bool completed = false;               ///< every load step converged
+  std::string failure;                  ///< message of the failed step (completed == false)
+};
+
+/// The rigid-body pins and planar constraint of a scene (no prescribed stretch): sheet: all z,
+/// x and y of the matrix particle nearest the centre, x of the matrix particle with the same
+/// reference x farthest from it in y; tube: z of every matrix particle of the middle ring, y of
+/// the middle-ring particles nearest θ = 0 and θ = π, x of the one nearest θ = π/2.
+void pin_rigid_modes(const Scene& scene, Constraints& constraints);
+
+/// The LoadApplier of a scene built by build_scene (pressure, edge forces, axial force,
+/// prescribed axial stretch of the end rings "z_min"/"z_max" about the middle ring).
+LoadApplier make_load_applier(const Scene& scene);
+
+/// Runs the load path of config.load_path quasi-statically (SPEC §3 "Dynamics", §6).
+DpdRun run_quasi_static(const SceneConfig& config, const RunOptions& options = {});
+
+/// Same, on an existing scene (built by build_scene from scene.config).
+DpdRun run_quasi_static(Scene& scene, const RunOptions& options = {});
+
+} // namespace mesowall::dpd

@@ -1,0 +1,30 @@
+#pragma once
+/// @file scene_builder.h
+/// @brief build_scene(SceneConfig): mesh by geometry kind, then exactly the terms the config
+/// enables (declared in scene.h), plus the helpers that decide which terms a config needs.
+
+#include <mesowall/dpd/scene.h>
+
+namespace mesowall::dpd {
+
+/// Which terms a config enables (the single decision used by build_scene).
+struct TermSelection {
+  bool neo_hookean = false;      ///< matrix model neo_hookean
+  bool wlc_pow = false;          ///< matrix model wlc_pow
+  bool area_constraint = false;  ///< wlc_pow with k_a != 0
+  bool fibre_springs = false;    ///< layout != none
+  bool binding = false;          ///< with fibres
+  bool luminal_pressure = false; ///< tube with a non-zero pressure somewhere on the load path
+  bool edge_forces = false;      ///< sheet edge loads / tube axial force on the load path
+  double k_a = 0.0;              ///< resolved (k_a < 0: mu0)
+  double k_mf = 0.0;             ///< resolved (k_mf < 0: 1e4 mu0 H)
+};
+
+/// Resolves the term selection and default coefficients of a config.
+TermSelection select_terms(const SceneConfig& config);
+
+/// Fibre laws per family of a mesh, by family name: "diagonal*" -> config.diagonal,
+/// "circumferential" -> config.circumferential, "axial" -> config.axial (throws otherwise).
+std::vector<FibreLaw> fibre_laws(const WallMesh& mesh, const FibreConfig& config);
+
+} // namespace mesowall::dpd

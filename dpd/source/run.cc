@@ -1,0 +1,282 @@
+#include <mesowall/dpd/run.h>
+
+#include <mesowall/dpd/io/vtk.h>
+#include <mesowall/dpd/observables/observables.h>
+#include <mesowall/dpd/solvers/equilibrium.h>
+#include <mesowall/dpd/terms/edge_forces.h>
+#include <mesowall/dpd/terms/luminal_pressure.h>
+
+#include <chrono>
+#include <cmath>
+#include <iostream>
+#include <memory>
+#include <stdexcept>
+
+namespace mesowall::dpd {
+
+namespace {
+
+bool is_tube(const Scene& scene) { return scene.config.geometry.kind == GeometryConfig::Kind::tube; }
+
+const std::vector<int>& group(const Scene& scene, const char* name) {
+  const auto it = scene.mesh.topology.groups.find(name);
+  if (it == scene.mesh.topology.groups.end() || it->second.empty())
+    throw std::runtime_error(std::string("run: mesh has no particle group '") + name + "'");
+  return it->second;
+}
+
+/// Index (into regions.rings) of the ring nearest the middle of the tube.
+int middle_ring(const TubeRegions& r) {
+  const double zc = 0.5 * (r.z_min0 + r.z_max0);
+  int best = 0;
+  for (int k = 1; k < static_cast<int>(r.ring_z0.size()); ++k)
+    if (std::abs(r.ring_z0[static_cast<std::size_t>(k)] - zc) <
+        std::abs(r.ring_z0[static_cast<std::size_t>(best)] - zc))
+      best = k;
+  return best;
+}
+
+} // namespace
+
+void pin_rigid_modes(const Scene& scene, Constraints& c) {
+  const WallMesh& m = scene.mesh;
+  const Eigen::Index n = m.X0.cols();
+  if (static_cast<Eigen::Index>(c.fixed.size()) != 3 * n)
+    c.resize(n);
+  if (!is_tube(scene)) {
+    for (Eigen::Index i = 0; i < n; ++i)
+      c.fix(static_cast<int>(i), 2);
+    // centre particle: x, y; the matrix particle with the same X farthest in y: x.
+    Eigen::Vector2d lo(1e300, 1e300), hi(-1e300, -1e300);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      lo = lo.cwiseMin(m.X0.col(i).head<2>());
+      hi = hi.cwiseMax(m.X0.col(i).head<2>());
+    }
+    const Eigen::Vector2d centre = 0.5 * (lo + hi);
+    int c0 = -1;
+    for (Eigen::Index i = 0; i < n; ++i)
+      if (m.kind[static_cast<std::size_t>(i)] == ParticleKind::matrix &&
+          (c0 < 0 || (m.X0.col(i).head<2>() - centre).norm() <
+                         (m.X0.col(c0).head<2>() - centre).norm()))
+        c0 = static_cast<int>(i);
+    int c1 = -1;
+    const double tol = 1e-9 * (hi - lo).norm();
+    for (Eigen::Index i = 0; i < n; ++i)
+      if (m.kind[static_cast<std::size_t>(i)] == ParticleKind::matrix && i != c0 &&
+          std::abs(m.X0(0, i) - m.X0(0, c0)) <= tol &&
+          (c1 < 0 || std::abs(m.X0(1, i) - m.X0(1, c0)) > std::abs(m.X0(1, c1) - m.X0(1, c0))))
+        c1 = static_cast<int>(i);
+    if (c1 < 0)
+      throw std::runtime_error("pin_rigid_modes: no matrix particle above the sheet centre");
+    c.fix(c0, 0);
+    c.fix(c0, 1);
+    c.fix(c1, 0);
+    return;
+  }
+  const TubeRegions r = tube_regions(m);
+  const auto& ring = r.rings[static_cast<std::size_t>(middle_ring(r))];
+  int east = -1, west = -1, north = -1;
+  auto angle = [&](int i) { return std::atan2(m.X0(1, i), m.X0(0, i)); };
+  const double pi = std::acos(-1.0);
+  for (int i : ring) {
+    c.fix(i, 2);
+    const double a = angle(i);
+    if (east < 0 || std::abs(a) < std::abs(angle(east)))
+      east = i;
+    if (west < 0 || std::abs(std::abs(a) - pi) < std::abs(std::abs(angle(west)) - pi))
+      west = i;
+    if (north < 0 || std::abs(a - pi / 2) < std::abs(angle(north) - pi / 2))
+      north = i;
+  }
+  c.fix(east, 1);
+  c.fix(west, 1);
+  c.fix(north, 0);
+}
+
+LoadApplier make_load_applier(const Scene& scene) {
+  if (!is_tube(scene)) {
+    EdgeForces* edges = dynamic_cast<EdgeForces*>(scene.find_term("edge_forces"));
+    return [edges](Scene& s, const LoadStep& load, const LoadStep&, Constraints& c) {
+      c.resize(s.particles.size());
+      pin_rigid_modes(s, c);
+      if (edges) {
+        const double F = load.edge_force_mN;
+        edges->set_total_force(0, Eigen::Vector3d(-F, 0, 0));
+        edges->set_total_force(1, Eigen::Vector3d(F, 0, 0));
+        edges->set_total_force(2, Eigen::Vector3d(0, -F, 0));
+        edges->set_total_force(3, Eigen::Vector3d(0, F, 0));
+      } else if (load.edge_force_mN != 0.0) {
+        throw std::runtime_error("run: edge force requested but the scene has no edge_forces term");
+      }
+    };
+  }
+  auto regions = std::make_shared<TubeRegions>(tube_regions(scene.mesh));
+  const double z_mid0 = regions->ring_z0[static_cast<std::size_t>(middle_ring(*regions))];
+  auto* pressure = dynamic_cast<LuminalPressure*>(scene.find_term("luminal_pressure"));
+  auto* edges = dynamic_cast<EdgeForces*>(scene.find_term("edge_forces"));
+  const std::vector<int> zmin = group(scene, "z_min"), zmax = group(scene, "z_max");
+  return [=](Scene& s, const LoadStep& load, const LoadStep&, Constraints& c) {
+    c.resize(s.particles.size());
+    pin_rigid_modes(s, c);
+    if (pressure)
+      pressure->set_pressure(load.pressure_kPa);
+    else if (load.pressure_kPa != 0.0)
+      throw std::runtime_error("run: pressure requested but the scene has no luminal_pressure");
+    const bool prescribed = std::isfinite(load.axial_stretch);
+    if (edges) {
+      const double F = prescribed ? 0.0 : load.axial_force_mN;
+      edges->set_total_force(0, Eigen::Vector3d(0, 0, -F));
+      edges->set_total_force(1, Eigen::Vector3d(0, 0, F));
+    } else if (!prescribed && load.axial_force_mN != 0.0) {
+      throw std::runtime_error("run: axial force requested but the scene has no edge_forces term");
+    }
+    if (prescribed) {
+      Positions& x = s.particles.x;
+      const Positions& X0 = s.mesh.X0;
+      // Current end-to-end stretch, then an affine initial guess for the free particles.
+      double zt = 0, zb = 0, Zt = 0, Zb = 0;
+      for (int i : zmax) {
+        zt += x(2, i);
+        Zt += X0(2, i);
+      }
+      for (int i : zmin) {
+        zb += x(2, i);
+        Zb += X0(2, i);
+      }
+      const double lam_now = (zt / zmax.size() - zb / zmin.size()) /
+                             (Zt / zmax.size() - Zb / zmin.size());
+      const double ratio = load.axial_stretch / lam_now;
+      if (std::abs(ratio - 1.0) > 1e-14)
+        for (Eigen::Index i = 0; i < x.cols(); ++i)
+          x(2, i) = z_mid0 + ratio * (x(2, i) - z_mid0);
+      for (const auto* g : {&zmin, &zmax})
+        for (int i : *g) {
+          x(2, i) = z_mid0 + load.axial_stretch * (X0(2, i) - z_mid0);
+          c.fix(i, 2);
+        }
+    }
+  };
+}
+
+DpdRun run_quasi_static(const SceneConfig& config, const RunOptions& options) {
+  Scene scene = build_scene(config);
+  return run_quasi_static(scene, options);
+}
+
+DpdRun run_quasi_static(Scene& scene, const RunOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const SceneConfig& config = scene.config;
+  const bool verbose = options.verbose || config.solver.verbose;
+  const bool tube = is_tube(scene);
+  DpdRun run;
+  run.n_particles = scene.particles.size();
+  run.n_matrix_particles = scene.mesh.n_matrix_particles();
+  run.n_fibre_particles = scene.mesh.n_fibre_particles();
+  run.terms = scene.term_list();
+  auto solver = make_equilibrium_solver(config.solver);
+  run.method = solver->name();
+  const LoadApplier apply = make_load_applier(scene);
+  std::unique_ptr<VtkSeriesWriter> vtk;
+  if (!options.vtk_directory.empty())
+    vtk = std::make_unique<VtkSeriesWriter>(options.vtk_directory);
+
+  // Which load varies along the path: it becomes the first column.
+  const auto& path = config.load_path;
+  auto varies = [&](auto get) {
+    for (const auto& s : path)
+      if (get(s) != get(path.front()))
+        return true;
+    return false;
+  };
+  std::string first = tube ? "P_kPa" : "F_mN";
+  bool force_first = false;
+  if (tube && !path.empty() && !varies([](const LoadStep& s) { return s.pressure_kPa; }) &&
+      varies([](const LoadStep& s) { return s.axial_force_mN; })) {
+    first = "F_mN";
+    force_first = true;
+  }
+  if (tube) {
+    run.table.columns = {first};
+    if (force_first)
+      run.table.columns.push_back("P_kPa");
+    for (const char* c : {"lambda_theta", "lambda_z", "outer_diameter_mm", "r_in_mm",
+                          "thickness_mm", "axial_force_mN", "axial_force_closed_mN",
+                          "iterations", "residual"})
+      run.table.columns.push_back(c);
+  } else {
+    run.table.columns = {"F_mN", "lambda_x", "lambda_y", "thickness_mm", "iterations",
+                         "residual"};
+  }
+  std::unique_ptr<TubeRegions> tregions;
+  std::unique_ptr<SheetRegions> sregions;
+  if (tube)
+    tregions = std::make_unique<TubeRegions>(tube_regions(scene.mesh));
+  else
+    sregions = std::make_unique<SheetRegions>(sheet_regions(scene.mesh));
+  const std::vector<int>* zmax =
+      tube ? &scene.mesh.topology.groups.at("z_max") : nullptr;
+
+  LoadStep previous; // the reference state: no load, lambda_z free
+  scene.update_state();
+  scene.compute_forces();
+  for (std::size_t k = 0; k < path.size(); ++k) {
+    const LoadStep& load = path[k];
+    LoadStepOutcome out;
+    try {
+      out = solve_load_step(scene, *solver, apply, previous, load, static_cast<int>(k),
+                            options.max_cuts, verbose);
+    } catch (const DivergenceError& e) {
+      run.failure = e.what();
+      run.wall_seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      if (verbose)
+        std::cerr << "run '" << config.name << "' stopped: " << run.failure << "\n";
+      if (options.throw_on_failure)
+        throw;
+      return run;
+    }
+    previous = load;
+    run.iterations_per_step.push_back(out.iterations);
+    run.cuts_per_step.push_back(out.n_cuts);
+    std::vector<double> row;
+    if (tube) {
+      const TubeObservables o =
+          measure_tube(*tregions, scene.particles.x, scene.particles.thickness);
+      const double axial = std::isfinite(load.axial_stretch)
+                               ? axial_reaction(*zmax, scene.particles.f)
+                               : load.axial_force_mN;
+      const double pi = std::acos(-1.0);
+      row = {force_first ? load.axial_force_mN : load.pressure_kPa};
+      if (force_first)
+        row.push_back(load.pressure_kPa);
+      for (double v : {o.lambda_theta, o.lambda_z, o.outer_diameter, o.r_in, o.thickness, axial,
+                       axial - pi * o.r_in * o.r_in * load.pressure_kPa})
+        row.push_back(v);
+    } else {
+      const SheetObservables o =
+          measure_sheet(*sregions, scene.mesh, scene.particles.x, scene.particles.thickness);
+      row = {load.edge_force_mN, o.lambda_x, o.lambda_y, o.thickness};
+    }
+    row.push_back(out.iterations);
+    row.push_back(out.report.residual);
+    run.table.add_row(row);
+    if (vtk)
+      vtk->write(scene, row.front());
+    if (verbose) {
+      std::cerr << "step " << k + 1 << "/" << path.size() << " (" << describe(load) << "): "
+                << out.iterations << " iterations, " << out.n_cuts << " cuts, residual "
+                << out.report.residual << ";";
+      for (std::size_t c = 1; c + 2 < row.size(); ++c)
+        std::cerr << " " << run.table.columns[c] << " " << row[c];
+      std::cerr << "\n";
+    }
+  }
+  run.completed = true;
+  run.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (verbose)
+    std::cerr << "run '" << config.name << "': " << path.size() << " steps, " << run.n_particles
+              << " particles, " << run.wall_seconds << " s (" << run.method << ")\n";
+  return run;
+}
+
+} // namespace mesowall::dpd

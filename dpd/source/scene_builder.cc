@@ -1,0 +1,112 @@
+#include <mesowall/dpd/scene_builder.h>
+
+#include <mesowall/dpd/mesh/sheet.h>
+#include <mesowall/dpd/mesh/tube.h>
+#include <mesowall/dpd/terms/area_constraint.h>
+#include <mesowall/dpd/terms/edge_forces.h>
+#include <mesowall/dpd/terms/fibre_matrix_binding.h>
+#include <mesowall/dpd/terms/fibre_springs.h>
+#include <mesowall/dpd/terms/luminal_pressure.h>
+#include <mesowall/dpd/terms/neo_hookean_matrix.h>
+#include <mesowall/dpd/terms/wlc_pow_springs.h>
+#include <mesowall/dpd/thickness.h>
+
+#include <cmath>
+#include <iostream>
+#include <stdexcept>
+
+namespace mesowall::dpd {
+
+TermSelection select_terms(const SceneConfig& c) {
+  TermSelection s;
+  const bool tube = c.geometry.kind == GeometryConfig::Kind::tube;
+  s.neo_hookean = c.matrix.model == MatrixConfig::Model::neo_hookean;
+  s.wlc_pow = !s.neo_hookean;
+  s.k_a = c.matrix.k_a < 0.0 ? c.matrix.mu0 : c.matrix.k_a;
+  s.area_constraint = s.wlc_pow && s.k_a != 0.0;
+  s.fibre_springs = c.fibres.layout != FibreConfig::Layout::none;
+  s.binding = s.fibre_springs;
+  s.k_mf = c.fibres.k_mf < 0.0 ? 1e4 * c.matrix.mu0 * c.geometry.thickness : c.fibres.k_mf;
+  for (const auto& step : c.load_path) {
+    if (tube && step.pressure_kPa != 0.0)
+      s.luminal_pressure = true;
+    if (!tube && step.edge_force_mN != 0.0)
+      s.edge_forces = true;
+    if (tube && step.axial_force_mN != 0.0 && !std::isfinite(step.axial_stretch))
+      s.edge_forces = true;
+  }
+  return s;
+}
+
+std::vector<FibreLaw> fibre_laws(const WallMesh& mesh, const FibreConfig& config) {
+  std::vector<FibreLaw> laws;
+  for (const auto& family : mesh.topology.fibre_families) {
+    if (family.name.rfind("diagonal", 0) == 0)
+      laws.push_back(config.diagonal);
+    else if (family.name == "circumferential")
+      laws.push_back(config.circumferential);
+    else if (family.name == "axial")
+      laws.push_back(config.axial);
+    else
+      throw std::runtime_error("fibre_laws: no law for fibre family '" + family.name + "'");
+  }
+  return laws;
+}
+
+Scene build_scene(const SceneConfig& config) {
+  Scene scene;
+  scene.config = config;
+  const bool tube = config.geometry.kind == GeometryConfig::Kind::tube;
+  scene.mesh = tube ? make_tube(config.geometry, config.fibres)
+                    : make_sheet(config.geometry, config.fibres);
+  const WallMesh& mesh = scene.mesh;
+  const Eigen::Index n = mesh.X0.cols();
+  Particles& p = scene.particles;
+  p.resize(n);
+  p.x = mesh.X0;
+  p.kind = mesh.kind;
+  p.layer = mesh.layer;
+  p.thickness = mesh.h0;
+  scene.triangle_thickness = mesh.triangle_h0;
+  auto field = std::make_shared<ThicknessField>(mesh);
+  scene.thickness_model = [field](const Positions& x, Eigen::VectorXd& hp, Eigen::VectorXd& ht) {
+    field->compute(x, hp, ht);
+  };
+  scene.force_unit =
+      config.matrix.mu0 * config.geometry.thickness * config.geometry.l0 /
+      std::pow(2.0, config.geometry.refinement);
+  if (!(scene.force_unit > 0.0))
+    scene.force_unit = 1.0;
+
+  const TermSelection s = select_terms(config);
+  if (s.neo_hookean)
+    scene.terms.push_back(std::make_unique<NeoHookeanMatrix>(mesh, config.matrix.mu0));
+  if (s.wlc_pow)
+    scene.terms.push_back(std::make_unique<WlcPowSprings>(
+        mesh, config.matrix.mu0, config.matrix.l_max_ratio, config.matrix.pow_exponent));
+  if (s.area_constraint)
+    scene.terms.push_back(std::make_unique<AreaConstraint>(mesh, s.k_a));
+  if (s.fibre_springs)
+    scene.terms.push_back(std::make_unique<FibreSprings>(mesh, fibre_laws(mesh, config.fibres)));
+  if (s.binding && !mesh.topology.bindings.empty())
+    scene.terms.push_back(std::make_unique<FibreMatrixBinding>(mesh, s.k_mf));
+  if (s.luminal_pressure) {
+    scene.terms.push_back(std::make_unique<LuminalPressure>(mesh, 0.0));
+    scene.conservative = false;
+  }
+  if (s.edge_forces) {
+    if (tube)
+      scene.terms.push_back(
+          std::make_unique<EdgeForces>(mesh, std::vector<std::string>{"z_min", "z_max"}));
+    else
+      scene.terms.push_back(std::make_unique<EdgeForces>(
+          mesh, std::vector<std::string>{"x_min", "x_max", "y_min", "y_max"}));
+  }
+  scene.update_state();
+  if (config.solver.verbose)
+    std::cerr << "scene '" << config.name << "': " << (tube ? "tube" : "sheet") << ", "
+              << mesh.summary() << "\n  terms: " << scene.term_list() << "\n";
+  return scene;
+}
+
+} // namespace mesowall::dpd

@@ -1,0 +1,126 @@
+// build_scene: exactly the terms a config enables; a table-1 tube sweep through run_quasi_static.
+#include <mesowall/dpd/observables/observables.h>
+#include <mesowall/dpd/run.h>
+#include <mesowall/dpd/scene_builder.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace mesowall::dpd;
+
+namespace {
+
+SceneConfig table1_tube(double alpha = 30.0) {
+  SceneConfig c;
+  c.name = "table1_tube";
+  c.geometry.kind = GeometryConfig::Kind::tube;
+  c.geometry.radius = 4.745;
+  c.geometry.thickness = 0.43;
+  c.geometry.l0 = 1.485;
+  c.geometry.length = 15.43;
+  c.matrix.model = MatrixConfig::Model::neo_hookean;
+  c.fibres.layout = FibreConfig::Layout::two_fibre;
+  c.fibres.alpha_deg = alpha;
+  c.fibres.diagonal = {996.6, 524.6};
+  c.solver.force_tolerance = 1e-8;
+  for (int k = 0; k <= 20; ++k) {
+    LoadStep s;
+    s.pressure_kPa = k;
+    c.load_path.push_back(s);
+  }
+  return c;
+}
+
+std::vector<std::string> names(const Scene& s) {
+  std::vector<std::string> n;
+  for (const auto& t : s.terms)
+    n.push_back(t->name());
+  return n;
+}
+
+} // namespace
+
+TEST(SceneBuild, TubeWithFibresHasMatrixFibresBindingAndPressureOnly) {
+  const Scene s = build_scene(table1_tube());
+  EXPECT_EQ(names(s), (std::vector<std::string>{"neo_hookean_matrix", "fibre_springs",
+                                                 "fibre_matrix_binding", "luminal_pressure"}));
+  EXPECT_EQ(s.particles.size(), 520);
+  EXPECT_FALSE(s.conservative);
+  // update_state filled the thickness with the reference value (reference state).
+  EXPECT_NEAR(s.particles.thickness.minCoeff(), 0.43, 1e-12);
+  EXPECT_NEAR(s.particles.thickness.maxCoeff(), 0.43, 1e-12);
+}
+
+TEST(SceneBuild, DisabledEffectsAreAbsent) {
+  SceneConfig c = table1_tube();
+  c.fibres.layout = FibreConfig::Layout::none;
+  c.matrix.model = MatrixConfig::Model::wlc_pow;
+  c.matrix.k_a = 0.0;
+  for (auto& s : c.load_path)
+    s.pressure_kPa = 0.0;
+  EXPECT_EQ(names(build_scene(c)), (std::vector<std::string>{"wlc_pow_springs"}));
+  c.matrix.k_a = -1.0; // default mu0
+  const TermSelection sel = select_terms(c);
+  EXPECT_TRUE(sel.area_constraint);
+  EXPECT_DOUBLE_EQ(sel.k_a, c.matrix.mu0);
+  c.load_path[3].axial_force_mN = 2.0;
+  EXPECT_EQ(names(build_scene(c)),
+            (std::vector<std::string>{"wlc_pow_springs", "area_constraint", "edge_forces"}));
+  c.fibres.layout = FibreConfig::Layout::two_fibre;
+  EXPECT_DOUBLE_EQ(select_terms(c).k_mf, 1e4 * 7.64 * 0.43);
+}
+
+TEST(SceneBuild, SheetEdgeLoadsGiveEdgeForces) {
+  SceneConfig c;
+  c.geometry.kind = GeometryConfig::Kind::sheet;
+  c.geometry.width = 4.0;
+  c.geometry.length = 4.0;
+  c.geometry.thickness = 0.5;
+  c.geometry.l0 = 0.4;
+  c.fibres.layout = FibreConfig::Layout::none;
+  LoadStep s;
+  s.edge_force_mN = 1.0;
+  s.pressure_kPa = 5.0; // ignored on a sheet: no pressure term
+  c.load_path = {s};
+  EXPECT_EQ(names(build_scene(c)),
+            (std::vector<std::string>{"neo_hookean_matrix", "edge_forces"}));
+}
+
+TEST(SceneBuild, ComputeForcesIsSumOfTermsAndEnergyMatches) {
+  Scene s = build_scene(table1_tube());
+  Eigen::Matrix3Xd d = Eigen::Matrix3Xd::Random(3, s.particles.size()) * 0.01;
+  s.particles.x += d;
+  s.update_state();
+  const double e = s.compute_forces();
+  Positions sum = Positions::Zero(3, s.particles.size());
+  double es = 0.0;
+  for (const auto& t : s.terms) {
+    t->add_forces(s.particles.x, sum);
+    es += t->energy(s.particles.x);
+  }
+  EXPECT_LE((sum - s.particles.f).cwiseAbs().maxCoeff(), 1e-12 * sum.cwiseAbs().maxCoeff());
+  EXPECT_NEAR(e, es, 1e-12 * std::abs(es));
+  EXPECT_NEAR(s.energy(s.particles.x), es, 1e-12 * std::abs(es));
+}
+
+TEST(SceneRun, Table1TubeSweepConvergesAtEveryStep) {
+  const SceneConfig c = table1_tube();
+  const DpdRun run = run_quasi_static(c);
+  ASSERT_TRUE(run.completed) << run.failure;
+  ASSERT_EQ(run.table.rows.size(), 21u);
+  const auto res = run.table.column("residual");
+  for (double r : res)
+    EXPECT_LE(r, c.solver.force_tolerance);
+  const auto lt = run.table.column("lambda_theta");
+  EXPECT_NEAR(lt.front(), 1.0, 1e-9);
+  for (std::size_t k = 1; k < lt.size(); ++k)
+    EXPECT_GT(lt[k], lt[k - 1]); // inflation grows with pressure
+  int total = 0;
+  for (int it : run.iterations_per_step)
+    total += it;
+  std::printf("table-1 tube sweep (%ld particles, %s): %.3f s, %d iterations; at 20 kPa "
+              "lambda_theta %.5f lambda_z %.5f OD %.4f mm\n",
+              run.n_particles, run.method.c_str(), run.wall_seconds, total, lt.back(),
+              run.table.column("lambda_z").back(), run.table.column("outer_diameter_mm").back());
+}
