@@ -9,6 +9,12 @@ endif()
 
 project(mesowall LANGUAGES CXX)
 
+# Optional compiler cache (speeds up rebuilds and parallel build trees; not required).
+find_program(MESOWALL_CCACHE ccache)
+if(MESOWALL_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${MESOWALL_CCACHE})
+endif()
+
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
