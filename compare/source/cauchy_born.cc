@@ -36,52 +36,11 @@ double trapezoid(double s, double L, double R) {
   return (outer - a) / R;
 }
 
-/// Periods (p_x, p_y) of the rectangular lattice (with basis) containing every
-/// translate of a triangular lattice with in-row spacing dx and row spacing dy:
-/// (dx, 2 dy).
+/// Periods (p_x, p_y) of a rectangular lattice (with a basis of two points) that contains every
+/// element slot of a triangular or diamond lattice as one of its translates.
 struct Periods {
   double px = 0.0, py = 0.0;
 };
-
-/// Distinct sorted values (merged within tol).
-std::vector<double> distinct(std::vector<double> v, double tol) {
-  std::sort(v.begin(), v.end());
-  std::vector<double> out;
-  for (double x : v)
-    if (out.empty() || x - out.back() > tol)
-      out.push_back(x);
-  return out;
-}
-
-/// Smallest spacing between consecutive distinct values (> tol).
-double min_spacing(const std::vector<double>& d) {
-  double s = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 1; i < d.size(); ++i)
-    s = std::min(s, d[i] - d[i - 1]);
-  return s;
-}
-
-/// Lattice periods of a set of particles laid out in staggered rows along x:
-/// p_y = twice the row spacing, p_x = the spacing of the particles within the
-/// middle row.
-Periods lattice_periods(const dpd::Positions& X, const std::vector<int>& ids, double tol) {
-  std::vector<double> ys;
-  for (int i : ids)
-    ys.push_back(X(1, i));
-  const auto rows = distinct(ys, tol);
-  if (rows.size() < 3)
-    throw std::runtime_error("CauchyBornMembrane: patch has fewer than three particle rows");
-  const double dy = min_spacing(rows);
-  const double ymid = rows[rows.size() / 2];
-  std::vector<double> xs;
-  for (int i : ids)
-    if (std::abs(X(1, i) - ymid) <= tol)
-      xs.push_back(X(0, i));
-  const auto cols = distinct(xs, tol);
-  if (cols.size() < 2)
-    throw std::runtime_error("CauchyBornMembrane: fewer than two particles in the middle row");
-  return {min_spacing(cols), 2.0 * dy};
-}
 
 } // namespace
 
@@ -167,23 +126,42 @@ CauchyBornMembrane::CauchyBornMembrane(const dpd::SceneConfig& config,
   if (!(l0m > 0.0) || !(h0_ > 0.0))
     throw std::invalid_argument("CauchyBornMembrane: l0 and thickness must be positive");
 
-  // Nominal periods (the real ones are measured on the generated patch below).
-  const double pxm = l0m, pym = std::sqrt(3.0) * l0m;
-  const double pxf = fibres ? 2.0 * l0f * std::sin(alpha) : 0.0;
-  const double pyf = fibres ? 2.0 * l0f * std::cos(alpha) : 0.0;
+  // Periods of the two lattices as the generator resolves them for the patch (docs/meshes.md):
+  // matrix rows of spacing a at row spacing s = a √3/2, staggered (periods a, 2 s); diamond
+  // vertices in rows at spacing side cos α, staggered by half the horizontal diagonal (periods
+  // 2 side sin α, 2 side cos α). They are taken from the generator's resolution, not measured on
+  // the patch: its rows end in edge points (half steps) that are not lattice points.
+  auto periods_of = [&](const dpd::GeometryConfig& g, Periods& pm, Periods& pf, double& sidef) {
+    const auto sl = dpd::mesh::sheet_lattice(g);
+    pm = {sl.a, 2.0 * sl.s};
+    pf = pm;
+    sidef = 0.0;
+    if (fibres) {
+      sidef = dpd::mesh::sheet_fibres(g, config.fibres).side;
+      pf = {2.0 * sidef * std::sin(alpha), 2.0 * sidef * std::cos(alpha)};
+    }
+  };
   const int k = std::max(1, options.window_periods);
-  // Generous nominal window; the patch is its support plus a margin.
-  const double Lx_nom = k * std::max(pxm, pxf), Ly_nom = k * std::max(pym, pyf);
-  const double margin = 3.0 * std::max(l0m, l0f) + std::max(pxm, pxf) + std::max(pym, pyf);
+  const double reach = std::max(l0m, l0f);
+  // Nominal sizes from the requested lengths; the generated patch is checked below.
+  const double pxn = std::max(l0m, fibres ? 2.0 * l0f * std::sin(alpha) : 0.0);
+  const double pyn = std::max(std::sqrt(3.0) * l0m, fibres ? 2.0 * l0f * std::cos(alpha) : 0.0);
+  // Window support (L + R) plus a margin: every element touching the support (extent at most one
+  // axial fibre diagonal, 2 side cos α < 2 side) must lie in the regular part of the patch,
+  // which ends about one edge length before the patch boundary (edge points, trimmed diamonds).
+  const double margin = 3.5 * reach;
 
   dpd::SceneConfig patch = config;
   patch.name = config.name + "_cauchy_born_patch";
   patch.geometry.kind = dpd::GeometryConfig::Kind::sheet;
   patch.geometry.refinement = 0;
-  patch.geometry.width = Lx_nom + 2.0 * std::max(pxm, pxf) + 2.0 * margin;
-  patch.geometry.length = Ly_nom + 2.0 * std::max(pym, pyf) + 2.0 * margin;
+  patch.geometry.width = (k + 1) * pxn + 2.0 * margin;
+  patch.geometry.length = (k + 1) * pyn + 2.0 * margin;
   patch.load_path.clear();
   patch.solver.verbose = false;
+  Periods pm, pf;
+  double sidef = 0.0;
+  periods_of(patch.geometry, pm, pf, sidef);
   auto& I = *impl_;
   I.scene = build_lattice(patch);
   I.X0 = I.scene.mesh.X0;
@@ -195,11 +173,6 @@ CauchyBornMembrane::CauchyBornMembrane(const dpd::SceneConfig& config,
     (I.scene.mesh.kind[static_cast<std::size_t>(i)] == dpd::ParticleKind::matrix ? matrix_ids
                                                                                  : fibre_ids)
         .push_back(static_cast<int>(i));
-  const double tol = 1e-6 * l0m;
-  const Periods pm = lattice_periods(X, matrix_ids, tol);
-  Periods pf = pm;
-  if (fibres && !fibre_ids.empty())
-    pf = lattice_periods(X, fibre_ids, tol);
 
   // Window: integral lengths a whole number of periods of the coarser lattice,
   // ramps one period of each lattice, centred on the patch.
@@ -207,10 +180,16 @@ CauchyBornMembrane::CauchyBornMembrane(const dpd::SceneConfig& config,
   Eigen::Vector2d lo = X.topRows<2>().rowwise().minCoeff(),
                   hi = X.topRows<2>().rowwise().maxCoeff();
   I.centre = 0.5 * (lo + hi);
-  const double need_x = 0.5 * (Lx + std::max(pm.px, pf.px)) + 2.0 * std::max(l0m, l0f);
-  const double need_y = 0.5 * (Ly + std::max(pm.py, pf.py)) + 2.0 * std::max(l0m, l0f);
-  if (0.5 * (hi.x() - lo.x()) < need_x || 0.5 * (hi.y() - lo.y()) < need_y)
-    throw std::runtime_error("CauchyBornMembrane: generated patch too small for its window");
+  const double reach_g = std::max(pm.px, 2.0 * sidef);
+  const double need_x = 0.5 * (Lx + std::max(pm.px, pf.px)) + reach_g + pm.px;
+  const double need_y = 0.5 * (Ly + std::max(pm.py, pf.py)) + reach_g + pm.px;
+  if (0.5 * (hi.x() - lo.x()) < need_x || 0.5 * (hi.y() - lo.y()) < need_y) {
+    std::ostringstream m;
+    m << "CauchyBornMembrane: generated patch " << hi.x() - lo.x() << " x " << hi.y() - lo.y()
+      << " mm too small for its window " << Lx << " x " << Ly << " mm (needs " << 2.0 * need_x
+      << " x " << 2.0 * need_y << ")";
+    throw std::runtime_error(m.str());
+  }
   I.area = Lx * Ly;
   I.w_matrix.setZero(n);
   I.w_fibre.setZero(n);

@@ -108,7 +108,7 @@ TEST(CauchyBornMembrane, IndependentOfPatchSize) {
       const Case c = tube_case(alpha, model);
       CauchyBornOptions small, big;
       small.window_periods = 1;
-      big.window_periods = 4;
+      big.window_periods = 6;
       const CauchyBornMembrane a(c, small), b(c, big);
       EXPECT_GT(b.n_particles(), 2 * a.n_particles());
       for (auto [l1, l2] : stretches) {
