@@ -69,7 +69,8 @@ TEST(DpdPairForces, NoiseDependsOnlyOnUnorderedPairStepAndSeed) {
   for (auto& p : flipped)
     std::swap(p[0], p[1]);
   std::reverse(flipped.begin(), flipped.end());
-  DpdPairForces a(pairs, 0.0 + 1e-300, 2.0, 9), b(flipped, 1e-300, 2.0, 9), c(pairs, 1e-300, 2.0, 10);
+  DpdPairForces a(pairs, 0.0 + 1e-300, 2.0, 9), b(flipped, 1e-300, 2.0, 9),
+      c(pairs, 1e-300, 2.0, 10);
   a.compute(x, v, 17, 1e-2, fd1, fr1);
   b.compute(x, v, 17, 1e-2, fd2, fr2);
   c.compute(x, v, 17, 1e-2, fd3, fr3);
@@ -149,26 +150,42 @@ TEST(VelocityVerletDpd, DimersThermalizeToKbtAlongTheBond) {
   EXPECT_NEAR(measured, kBT, 0.05 * kBT);
 }
 
-// Without noise, a dissipative dimer loses exactly the energy the audit says it dissipated.
+// Without noise, a dissipative dimer loses the energy the audit says it dissipated. The audit is
+// an exact discrete identity at any step; the trapezoidal dissipation itself is the physical
+// one (all of U0) only up to the O((omega dt)^2) shadow term of velocity Verlet: at rest start,
+// sum dt^2 |f|^2 / (8 m) = (omega dt)^2 / 4 U0 (omega^2 = k / mu). Reference: U0 = k s0^2 / 2.
 TEST(VelocityVerletDpd, EnergyAuditOfADampedOscillatorCloses) {
-  Scene scene;
-  scene.particles.resize(2);
-  scene.particles.x.col(1) = Eigen::Vector3d(0.0, 0.0, 1.5); // stretched by 0.5
-  scene.particles.mass.setOnes();
-  std::vector<Bond> bonds = {{0, 1}};
-  scene.terms.push_back(std::make_unique<LayerBonds>(bonds, std::vector<double>{1.0},
-                                                     std::vector<double>{2.0},
-                                                     std::vector<double>{1e9}));
-  DpdPairForces dpd(bonds, 0.3, 0.0, 1);
-  VelocityVerlet vv(scene, &dpd, {}, VerletOptions{});
-  vv.initialize();
-  const double e0 = 0.5 * 2.0 * 0.25;
-  EXPECT_NEAR(vv.audit().potential0, e0, 1e-15);
-  while (vv.time() < 30.0)
-    vv.step();
-  const auto& a = vv.audit();
-  EXPECT_LT(a.potential + a.kinetic, 1e-3 * e0);                  // it has come to rest
-  EXPECT_NEAR(a.dissipated, e0, 2e-3 * e0);                       // all of it dissipated
-  EXPECT_LT(std::abs(a.residual()), 1e-3 * e0);
-  EXPECT_LE(vv.max_step_ratio(), 0.25 + 1e-12);                   // automatic step: safety 0.25
+  const double k = 2.0, s0 = 0.5, e0 = 0.5 * k * s0 * s0, omega = std::sqrt(k / 0.5);
+  double error_coarse = 0.0;
+  for (double safety : {0.25, 0.025}) {
+    Scene scene;
+    scene.particles.resize(2);
+    scene.particles.x.col(1) = Eigen::Vector3d(0.0, 0.0, 1.0 + s0);
+    scene.particles.mass.setOnes();
+    std::vector<Bond> bonds = {{0, 1}};
+    scene.terms.push_back(std::make_unique<LayerBonds>(
+        bonds, std::vector<double>{1.0}, std::vector<double>{k}, std::vector<double>{1e9}));
+    DpdPairForces dpd(bonds, 0.3, 0.0, 1);
+    VerletOptions opt;
+    opt.safety = safety;
+    VelocityVerlet vv(scene, &dpd, {}, opt);
+    vv.initialize();
+    EXPECT_NEAR(vv.audit().potential0, e0, 1e-15);
+    while (vv.time() < 30.0)
+      vv.step(); // energy decay rate gamma / mu = 0.6 / s: e^-18 left
+    const auto& a = vv.audit();
+    const double wdt = omega * vv.time_step();
+    std::printf("safety %.3f: omega dt %.3f, dissipated %.6f of U0 %.6f (shadow %.2e)\n", safety,
+                wdt, a.dissipated, e0, a.shadow);
+    EXPECT_LT(a.potential + a.kinetic, 1e-6 * e0); // it has come to rest
+    EXPECT_LT(std::abs(a.residual()), 1e-12 * e0); // exact discrete balance
+    EXPECT_NEAR(a.dissipated, e0 * (1.0 - wdt * wdt / 4.0), 2e-3 * e0);
+    EXPECT_LE(vv.max_step_ratio(), safety + 1e-12); // automatic step: the safety fraction
+    if (safety == 0.25)
+      error_coarse = std::abs(a.dissipated - e0);
+    else {
+      EXPECT_NEAR(a.dissipated, e0, 2e-3 * e0); // fine step: all of it dissipated
+      EXPECT_LT(std::abs(a.dissipated - e0), 0.05 * error_coarse); // O(dt^2)
+    }
+  }
 }

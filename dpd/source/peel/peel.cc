@@ -1,5 +1,6 @@
 #include <mesowall/dpd/peel/peel.h>
 
+#include <mesowall/dpd/io/vtk.h>
 #include <mesowall/dpd/mesh/sheet.h>
 #include <mesowall/dpd/terms/dpd_pair_forces.h>
 #include <mesowall/dpd/terms/fibre_matrix_binding.h>
@@ -16,6 +17,7 @@
 #include <iomanip>
 #include <iostream>
 #include <limits>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -366,16 +368,24 @@ PeelRun run_peel_seed(const PeelConfig& c, std::uint64_t seed, const PeelRunOpti
   add_row(force_per_width());
 
   int snapshot = 0;
+  const std::string snap_dir =
+      options.snapshot_dir.empty() ? options.output_dir : options.snapshot_dir;
+  const bool snapshots = c.n_snapshots > 0 && !snap_dir.empty() &&
+                         (options.snapshot_seed == 0 || options.snapshot_seed == seed);
+  std::unique_ptr<VtkSeriesWriter> vtk;
+  if (snapshots)
+    vtk = std::make_unique<VtkSeriesWriter>(snap_dir + "/seed" + std::to_string(seed));
   auto maybe_snapshot = [&](bool force) {
-    if (c.n_snapshots <= 0 || options.output_dir.empty())
+    if (!snapshots)
       return;
     const double travel = v * vv.time();
     const double next = c.n_snapshots == 1 ? 0.0 : snapshot * end_travel / (c.n_snapshots - 1);
     if (snapshot < c.n_snapshots && (travel >= next - 1e-12 || force)) {
       std::ostringstream name;
-      name << options.output_dir << "/peel_seed" << seed << "_snapshot" << std::setw(3)
-           << std::setfill('0') << snapshot << ".csv";
+      name << snap_dir << "/peel_seed" << seed << "_snapshot" << std::setw(3) << std::setfill('0')
+           << snapshot << ".csv";
       write_positions(name.str(), p);
+      vtk->write(ps.scene, travel);
       run.snapshot_files.push_back(name.str());
       ++snapshot;
     }

@@ -1,5 +1,6 @@
 #include <mesowall/dpd/terms/layer_bonds.h>
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -61,13 +62,23 @@ void LayerBonds::add_forces(const Positions& x, Positions& f) const {
 }
 
 double LayerBonds::stiffness_bound(const Positions& x) const {
+  // The pair Hessian [K -K; -K K] has the eigenvalues 2 eig(K), and K = k e e^T + k (1 - L/l)
+  // (I - e e^T) has k along the bond and k (1 - L/l) < k across it (negative when compressed: a
+  // physical buckling mode, not a limit of the explicit step). Each particle carries at most the
+  // bonds listed, so 2 k_b (times the particle's bond count) bounds the positive spectrum.
+  (void)x;
+  std::vector<double> per_particle;
   double bound = 0.0;
   for (std::size_t b = 0; b < bonds_.size(); ++b) {
     if (!intact_[b])
       continue;
-    const double l = (x.col(bonds_[b][1]) - x.col(bonds_[b][0])).norm();
-    const double g = l > 0.0 ? std::abs(1.0 - rest_[b] / l) : 1.0;
-    bound = std::max(bound, 2.0 * k_[b] * std::max(1.0, g));
+    for (int end : bonds_[b]) {
+      const auto i = static_cast<std::size_t>(end);
+      if (per_particle.size() <= i)
+        per_particle.resize(i + 1, 0.0);
+      per_particle[i] += 2.0 * k_[b];
+      bound = std::max(bound, per_particle[i]);
+    }
   }
   return bound;
 }

@@ -46,7 +46,12 @@ PeelScene build_peel_scene(const PeelConfig& config, std::uint64_t seed);
 
 /// Options of a run that are not physics.
 struct PeelRunOptions {
-  std::string output_dir;   ///< if set: <dir>/peel_seed<seed>.csv and snapshot files
+  std::string output_dir;   ///< if set: <dir>/peel_seed<seed>.csv (and snapshots, see below)
+  /// Snapshots (config.n_snapshots > 0): positions CSVs <dir>/peel_seed<s>_snapshot<NNN>.csv and a
+  /// VTU series <dir>/seed<s>/particles_NNNN.vtu, bonds_NNNN.vtp, *.pvd; dir = snapshot_dir, or
+  /// output_dir if empty (nothing if both are empty).
+  std::string snapshot_dir;
+  std::uint64_t snapshot_seed = 0; ///< only this seed writes snapshots; 0: every seed
   bool verbose = false;     ///< progress lines on stderr
 };
 

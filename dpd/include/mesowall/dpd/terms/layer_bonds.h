@@ -14,10 +14,10 @@ namespace mesowall::dpd {
 /// Harmonic inter-layer bonds b = (i, j) with their own stiffness k_b, rest length L_b and
 /// critical extension c_b:
 /// \f[ U = \sum_{b\ \mathrm{intact}} \frac{k_b}{2} \big(|x_j - x_i| - L_b\big)^2 , \f]
-/// the inter-layer analogue of eq. 2.2 with stiffness k_mm. A bond breaks irreversibly (break_bonds)
-/// once its extension \f$ |x_j - x_i| - L_b \f$ exceeds c_b (l_crit); the energy it held at that
-/// moment is recorded (broken_energy()), so that an energy audit can account for it. Broken bonds
-/// contribute nothing: no force, no energy, no stiffness.
+/// the inter-layer analogue of eq. 2.2 with stiffness k_mm. A bond breaks irreversibly
+/// (break_bonds) once its extension \f$ |x_j - x_i| - L_b \f$ exceeds c_b (l_crit); the energy it
+/// held at that moment is recorded (broken_energy()), so that an energy audit can account for it.
+/// Broken bonds contribute nothing: no force, no energy, no stiffness.
 class LayerBonds : public ForceTerm {
  public:
   /// One bond per entry; all vectors of the same length (throws otherwise, or on k < 0, L < 0,
@@ -28,7 +28,9 @@ class LayerBonds : public ForceTerm {
   std::string name() const override { return "layer_bonds"; }
   double energy(const Positions& x) const override;
   void add_forces(const Positions& x, Positions& f) const override;
-  /// Gershgorin bound of the pair Hessian: 2 k_b max(1, |1 - L_b/l|), largest over intact bonds.
+  /// Bound of the positive spectrum of the Hessian: largest over particles of the sum of 2 k_b
+  /// over its intact bonds (the transverse curvature k_b (1 - L_b/l) never exceeds k_b; when
+  /// negative it is a physical instability, not an explicit-step limit).
   double stiffness_bound(const Positions& x) const override;
   bool has_hessian() const override { return true; }
   void add_hessian(const Positions& x, Triplets& hessian) const override;
