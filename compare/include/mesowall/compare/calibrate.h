@@ -73,6 +73,58 @@ struct CalibrationResult {
 /// membrane at every load of the case: coarse grid, then bounded Nelder-Mead from the best point.
 CalibrationResult calibrate(const Case& c, const CalibrationOptions& options = {});
 
+/// Fits k_a and l_max/l0 of a wlc_pow case so that its Cauchy-Born membrane follows `target`
+/// (a table with the columns of case_membrane_table() at the case's loads) by least squares of
+/// the relative differences: coarse grid, then bounded Nelder-Mead from the best point.
+/// calibrate(c) is calibrate_to(c, GOH membrane of c); with a target made by a Cauchy-Born law it
+/// recovers that law's parameters (tests/compare/test_calibration.cc). result.goh holds `target`.
+CalibrationResult calibrate_to(const Case& c, const Table& target,
+                               const CalibrationOptions& options = {});
+
+/// The three numbers of issue 4 for one compared quantity of a case and one parameter set.
+/// Every error is a max over the load path of |a − b| / |b| (forces: / range of b), with the
+/// tables interpolated onto a's loads (metrics.h), as in the report's error tables.
+struct ErrorBudgetRow {
+  std::string parameters; ///< "paper" (the case's) or "calibrated"
+  double k_a = 0.0;       ///< kPa, resolved (wlc_pow; 0 for neo_hookean)
+  double l_max_ratio = 0.0;
+  std::string quantity;  ///< e.g. "lambda_theta"
+  bool by_range = false; ///< normalised by the reference's range (forces)
+  /// DPD vs its Cauchy-Born membrane (discretization and end effects). NaN without a DPD table.
+  double discretization = 0.0;
+  /// Cauchy-Born vs GOH membrane: the model-form error (rounding for neo_hookean). Reported,
+  /// never assumed small.
+  double model_form = 0.0;
+  double total = 0.0; ///< DPD vs GOH membrane. NaN without a DPD table.
+};
+
+/// The error budget of a case: computes its Cauchy-Born and GOH membrane tables (the runner's
+/// output contract, as cauchy_born.csv and membrane.csv; milliseconds) and compares `dpd` (the
+/// case's dpd.csv, may be null or empty) with them, one row per compared_quantities(c).
+/// `cauchy_born` and `goh`, if not null, are used instead of computing those tables.
+std::vector<ErrorBudgetRow> error_budget(const Case& c, const Table* dpd,
+                                         const std::string& parameters = "paper",
+                                         const Table* cauchy_born = nullptr,
+                                         const Table* goh = nullptr);
+
+/// Both parameter sets side by side: error_budget(c, dpd_paper, "paper") and, for a wlc_pow case
+/// with a calibration (`cal`, or calibrate(c) if null), error_budget(calibrated_case(c, *cal),
+/// dpd_calibrated, "calibrated") against the same GOH membrane. dpd tables may be null.
+std::vector<ErrorBudgetRow>
+error_budget_paper_and_calibrated(const Case& c, const Table* dpd_paper,
+                                  const Table* dpd_calibrated,
+                                  const CalibrationResult* cal = nullptr);
+
+/// Writes what `mesowall calibrate` produces into dir (created): calibration.csv
+/// (write_calibration_csv), cauchy_born_calibrated.csv (the calibrated case's Cauchy-Born membrane,
+/// output contract, read by the report's decomposition) and error_budget.csv (the rows of
+/// error_budget_paper_and_calibrated() without DPD tables unless dir holds dpd.csv /
+/// dpd_calibrated.csv; columns parameters (0 paper, 1 calibrated), quantity_index (into
+/// compared_quantities(c)), by_range, k_a, l_max_ratio, discretization, model_form, total).
+/// Returns the files written.
+std::vector<std::string> write_calibration_outputs(const Case& c, const CalibrationResult& r,
+                                                   const std::string& dir);
+
 /// Writes the numbers of a calibration as a one-row CSV (k_a_initial, l_max_ratio_initial, k_a,
 /// l_max_ratio, error_initial, error_calibrated, rms_initial, rms_calibrated, n_evaluations,
 /// wall_s), read back by the report.
