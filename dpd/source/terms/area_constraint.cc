@@ -33,15 +33,26 @@ AreaConstraint::AreaConstraint(const WallMesh& mesh, double k_a)
     h0_.push_back(mesh.triangle_h0[static_cast<Eigen::Index>(t)]);
   }
   h_ = h0_;
+  h0a0_.resize(tri_.size());
+  c_.resize(tri_.size());
+  for (std::size_t t = 0; t < tri_.size(); ++t) {
+    h0a0_[t] = h0_[t] * a0_[t];
+    c_[t] = k_a_ * h_[t] / a0_[t];
+  }
   scratch_.assign(static_cast<std::size_t>(n), 0.0);
 }
 
 void AreaConstraint::update_coefficients(const Particles& particles) {
-  const Positions& x = particles.x;
-  for (std::size_t t = 0; t < tri_.size(); ++t) {
-    const auto& v = tri_[t];
-    const double a = 0.5 * (x.col(v[1]) - x.col(v[0])).cross(x.col(v[2]) - x.col(v[0])).norm();
-    h_[t] = a > 0.0 ? h0_[t] * a0_[t] / a : h0_[t];
+  const double* x = particles.x.data();
+  const std::size_t n_t = tri_.size();
+  for (std::size_t t = 0; t < n_t; ++t) {
+    const int i0 = 3 * tri_[t][0], i1 = 3 * tri_[t][1], i2 = 3 * tri_[t][2];
+    const double ax = x[i1] - x[i0], ay = x[i1 + 1] - x[i0 + 1], az = x[i1 + 2] - x[i0 + 2];
+    const double bx = x[i2] - x[i0], by = x[i2 + 1] - x[i0 + 1], bz = x[i2 + 2] - x[i0 + 2];
+    const double nx = ay * bz - az * by, ny = az * bx - ax * bz, nz = ax * by - ay * bx;
+    const double a = 0.5 * std::sqrt(nx * nx + ny * ny + nz * nz);
+    h_[t] = a > 0.0 ? h0a0_[t] / a : h0_[t];
+    c_[t] = k_a_ * h_[t] / a0_[t];
   }
 }
 
@@ -56,17 +67,35 @@ double AreaConstraint::energy(const Positions& x) const {
   return e;
 }
 
-void AreaConstraint::add_forces(const Positions& x, Positions& f) const {
-  for (std::size_t t = 0; t < tri_.size(); ++t) {
-    const auto& v = tri_[t];
-    const Vector3d p0 = x.col(v[0]), p1 = x.col(v[1]), p2 = x.col(v[2]);
-    const Vector3d n = (p1 - p0).cross(p2 - p0);
-    const double nn = n.norm();
-    // f_k = -dU/dA (n x e_k)/(2|n|), dU/dA = k_a h_t (A - A0)/A0, A = |n|/2
-    const double k = -k_a_ * h_[t] * (0.5 * nn - a0_[t]) / (a0_[t] * 2.0 * nn);
-    f.col(v[0]) += k * n.cross(p2 - p1);
-    f.col(v[1]) += k * n.cross(p0 - p2);
-    f.col(v[2]) += k * n.cross(p1 - p0);
+void AreaConstraint::add_forces(const Positions& xm, Positions& fm) const {
+  // f_k = -dU/dA (n x e_k)/(2|n|), dU/dA = k_a h_t (A - A0)/A0 = c_t (A - A0), A = |n|/2:
+  // f_k = -c_t (1/4 - A0/(2|n|)) (n x e_k); raw arrays, one sqrt and one division per triangle.
+  const double* x = xm.data();
+  double* f = fm.data();
+  const std::size_t n_t = tri_.size();
+  const double* c = c_.data();
+  const double* a0 = a0_.data();
+  for (std::size_t t = 0; t < n_t; ++t) {
+    const int i0 = 3 * tri_[t][0], i1 = 3 * tri_[t][1], i2 = 3 * tri_[t][2];
+    const double p0x = x[i0], p0y = x[i0 + 1], p0z = x[i0 + 2];
+    const double p1x = x[i1], p1y = x[i1 + 1], p1z = x[i1 + 2];
+    const double p2x = x[i2], p2y = x[i2 + 1], p2z = x[i2 + 2];
+    const double ax = p1x - p0x, ay = p1y - p0y, az = p1z - p0z;
+    const double bx = p2x - p0x, by = p2y - p0y, bz = p2z - p0z;
+    const double nx = ay * bz - az * by, ny = az * bx - ax * bz, nz = ax * by - ay * bx;
+    const double nn = std::sqrt(nx * nx + ny * ny + nz * nz);
+    const double k = -c[t] * (0.25 - 0.5 * a0[t] / nn);
+    // e_0 = p2 - p1, e_1 = p0 - p2 = -b, e_2 = p1 - p0 = a
+    const double ex = p2x - p1x, ey = p2y - p1y, ez = p2z - p1z;
+    f[i0] += k * (ny * ez - nz * ey);
+    f[i0 + 1] += k * (nz * ex - nx * ez);
+    f[i0 + 2] += k * (nx * ey - ny * ex);
+    f[i1] -= k * (ny * bz - nz * by);
+    f[i1 + 1] -= k * (nz * bx - nx * bz);
+    f[i1 + 2] -= k * (nx * by - ny * bx);
+    f[i2] += k * (ny * az - nz * ay);
+    f[i2 + 1] += k * (nz * ax - nx * az);
+    f[i2 + 2] += k * (nx * ay - ny * ax);
   }
 }
 

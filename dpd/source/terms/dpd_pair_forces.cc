@@ -88,7 +88,7 @@ void DpdPairForces::compute(const Positions& x, const Positions& v, long step, d
     }
   };
 
-  const int nt = static_cast<int>(std::min<std::size_t>(n_threads_, std::max<std::size_t>(1, np / 4096)));
+  const int nt = static_cast<int>(std::min<std::size_t>(n_threads_, std::max<std::size_t>(1, np / 256)));
   if (nt <= 1) {
     chunk(0, np);
   } else {

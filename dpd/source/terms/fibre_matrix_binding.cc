@@ -43,14 +43,23 @@ double FibreMatrixBinding::energy(const Positions& x) const {
   return e;
 }
 
-void FibreMatrixBinding::add_forces(const Positions& x, Positions& f) const {
-  for (std::size_t b = 0; b < p_.size(); ++b) {
+void FibreMatrixBinding::add_forces(const Positions& xm, Positions& fm) const {
+  const double* x = xm.data();
+  double* f = fm.data();
+  const std::size_t n_b = p_.size();
+  for (std::size_t b = 0; b < n_b; ++b) {
     const auto& p = p_[b];
     const auto& w = w_[b];
-    const Vector3d kd =
-        k_ * (w[0] * x.col(p[0]) + w[1] * x.col(p[1]) + w[2] * x.col(p[2]) + w[3] * x.col(p[3]));
-    for (int k = 0; k < 4; ++k)
-      f.col(p[k]) -= w[k] * kd;
+    const int i0 = 3 * p[0], i1 = 3 * p[1], i2 = 3 * p[2], i3 = 3 * p[3];
+    double kd[3];
+    for (int c = 0; c < 3; ++c)
+      kd[c] = k_ * (w[0] * x[i0 + c] + w[1] * x[i1 + c] + w[2] * x[i2 + c] + w[3] * x[i3 + c]);
+    for (int c = 0; c < 3; ++c) {
+      f[i0 + c] -= w[0] * kd[c];
+      f[i1 + c] -= w[1] * kd[c];
+      f[i2 + c] -= w[2] * kd[c];
+      f[i3 + c] -= w[3] * kd[c];
+    }
   }
 }
 

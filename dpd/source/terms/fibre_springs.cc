@@ -114,19 +114,29 @@ double FibreSprings::energy(const Positions& x) const {
 void FibreSprings::add_forces(const Positions& x, Positions& f) const {
   constexpr double cap = exponent_cap();
   static const double ec = std::exp(cap);
-  for (std::size_t b = 0; b < bonds_.size(); ++b) {
-    const int i = bonds_[b][0], j = bonds_[b][1];
-    const Vector3d d = x.col(i) - x.col(j);
+  const double* xp = x.data();
+  double* fp = f.data();
+  const std::array<int, 2>* bd = bonds_.data();
+  const double *il0 = inv_l0_.data(), *v0k1 = v0k1_.data(), *k2 = k2_.data();
+  const std::size_t n_b = bonds_.size();
+  for (std::size_t b = 0; b < n_b; ++b) {
+    const int i = 3 * bd[b][0], j = 3 * bd[b][1];
+    const double dx = xp[i] - xp[j], dy = xp[i + 1] - xp[j + 1], dz = xp[i + 2] - xp[j + 2];
     // lambda^2 without a square root; slack bonds cost one dot product
-    const double lam2 = d.squaredNorm() * inv_l0_[b] * inv_l0_[b];
+    const double il2 = il0[b] * il0[b];
+    const double lam2 = (dx * dx + dy * dy + dz * dz) * il2;
     if (lam2 <= 1.0)
       continue;
-    const double e = lam2 - 1.0, s = k2_[b] * e * e;
+    const double e = lam2 - 1.0, s = k2[b] * e * e;
     const double g1 = s <= cap ? std::exp(s) : ec * (1.0 + (s - cap));
     // phi'/l = 2 k1 V0 lambda E g'/(l0 l) = 2 k1 V0 E g' / l0^2
-    const Vector3d fi = (-2.0 * v0k1_[b] * inv_l0_[b] * inv_l0_[b] * e * g1) * d;
-    f.col(i) += fi;
-    f.col(j) -= fi;
+    const double c = -2.0 * v0k1[b] * il2 * e * g1;
+    fp[i] += c * dx;
+    fp[i + 1] += c * dy;
+    fp[i + 2] += c * dz;
+    fp[j] -= c * dx;
+    fp[j + 1] -= c * dy;
+    fp[j + 2] -= c * dz;
   }
 }
 

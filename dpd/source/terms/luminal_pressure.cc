@@ -32,13 +32,21 @@ LuminalPressure::LuminalPressure(const WallMesh& mesh, double pressure_kPa)
   freeze(mesh.X0);
 }
 
-void LuminalPressure::freeze(const Positions& x) {
-  for (std::size_t t = 0; t < tri_.size(); ++t) {
-    const auto& v = tri_[t];
-    const Vector3d c = (x.col(v[0]) + x.col(v[1]) + x.col(v[2])) / 3.0;
-    const double r = std::hypot(c.x(), c.y());
-    const double a = 0.5 * (x.col(v[1]) - x.col(v[0])).cross(x.col(v[2]) - x.col(v[0])).norm();
-    const double h = a > 0.0 ? h0a0_[t] / a : 0.0;
+void LuminalPressure::freeze(const Positions& xm) {
+  // ratio_t = (r_t - h_t/2)/r_t = 1 - h0A0 / (2 A_t r_t) = 1 - h0A0 / (|n| r_t); raw arrays, no
+  // hypot (slow): r_t = sqrt(cx^2 + cy^2) of the centroid.
+  const double* x = xm.data();
+  const std::size_t n_t = tri_.size();
+  for (std::size_t t = 0; t < n_t; ++t) {
+    const int i0 = 3 * tri_[t][0], i1 = 3 * tri_[t][1], i2 = 3 * tri_[t][2];
+    const double cx = (x[i0] + x[i1] + x[i2]) * (1.0 / 3.0);
+    const double cy = (x[i0 + 1] + x[i1 + 1] + x[i2 + 1]) * (1.0 / 3.0);
+    const double r = std::sqrt(cx * cx + cy * cy);
+    const double ax = x[i1] - x[i0], ay = x[i1 + 1] - x[i0 + 1], az = x[i1 + 2] - x[i0 + 2];
+    const double bx = x[i2] - x[i0], by = x[i2 + 1] - x[i0 + 1], bz = x[i2 + 2] - x[i0 + 2];
+    const double nx = ay * bz - az * by, ny = az * bx - ax * bz, nz = ax * by - ay * bx;
+    const double two_a = std::sqrt(nx * nx + ny * ny + nz * nz);
+    const double h = two_a > 0.0 ? 2.0 * h0a0_[t] / two_a : 0.0;
     ratio_[t] = r > 0.0 ? (r - 0.5 * h) / r : 1.0;
   }
 }
@@ -56,14 +64,23 @@ double LuminalPressure::energy(const Positions& x) const {
   return e;
 }
 
-void LuminalPressure::add_forces(const Positions& x, Positions& f) const {
-  for (std::size_t t = 0; t < tri_.size(); ++t) {
-    const auto& v = tri_[t];
-    const Vector3d fi =
-        (p_ * ratio_[t] / 6.0) * (x.col(v[1]) - x.col(v[0])).cross(x.col(v[2]) - x.col(v[0]));
-    f.col(v[0]) += fi;
-    f.col(v[1]) += fi;
-    f.col(v[2]) += fi;
+void LuminalPressure::add_forces(const Positions& xm, Positions& fm) const {
+  const double* x = xm.data();
+  double* f = fm.data();
+  const std::size_t n_t = tri_.size();
+  const double p6 = p_ / 6.0;
+  for (std::size_t t = 0; t < n_t; ++t) {
+    const int i0 = 3 * tri_[t][0], i1 = 3 * tri_[t][1], i2 = 3 * tri_[t][2];
+    const double ax = x[i1] - x[i0], ay = x[i1 + 1] - x[i0 + 1], az = x[i1 + 2] - x[i0 + 2];
+    const double bx = x[i2] - x[i0], by = x[i2 + 1] - x[i0 + 1], bz = x[i2 + 2] - x[i0 + 2];
+    const double c = p6 * ratio_[t];
+    const double fx = c * (ay * bz - az * by), fy = c * (az * bx - ax * bz),
+                 fz = c * (ax * by - ay * bx);
+    for (const int i : {i0, i1, i2}) {
+      f[i] += fx;
+      f[i + 1] += fy;
+      f[i + 2] += fz;
+    }
   }
 }
 

@@ -56,29 +56,6 @@ inline void law(double l, double lmax, double a, double kp, double m, double& u,
   }
 }
 
-/// dU/dl only (the add_forces fast path): one sqrt outside, at most two divisions.
-inline double law_d1(double l, double inv_lmax, double a, double kp, double m) {
-  constexpr double xg = WlcPowSprings::guard_x();
-  const double x = l * inv_lmax;
-  double d1;
-  if (x <= xg) {
-    const double om = 1.0 / (1.0 - x);
-    d1 = a * (0.25 * om * om - 0.25 + x);
-  } else {
-    static const double wg = w_of(xg), dwg = dw_of(xg);
-    d1 = a * (wg + dwg * (x - xg));
-  }
-  if (m == 2.0) {
-    const double il = 1.0 / l;
-    d1 -= kp * il * il;
-  } else if (m == 1.0) {
-    d1 -= kp / l;
-  } else {
-    d1 -= kp * std::pow(l, -m);
-  }
-  return d1;
-}
-
 } // namespace
 
 WlcPowSprings::WlcPowSprings(const WallMesh& mesh, double mu0, double l_max_ratio, double m)
@@ -114,17 +91,26 @@ WlcPowSprings::WlcPowSprings(const WallMesh& mesh, double mu0, double l_max_rati
   a_.assign(springs_.size(), 0.0);
   kp_.assign(springs_.size(), 0.0);
   u0_.assign(springs_.size(), 0.0);
+  alpha_.resize(springs_.size());
+  beta_.resize(springs_.size());
+  gamma_.resize(springs_.size());
+  for (std::size_t s = 0; s < springs_.size(); ++s) {
+    // eq. 2.9 with k_p = a w(x0) l0^m:  h mu0 = sqrt3 a/(4 l0) [B(x0) + (m+1) w(x0)]
+    alpha_[s] = mu0_ * l0_[s] * coef_;
+    beta_[s] = w0_ * std::pow(l0_[s], m_);
+    double d1, d2;
+    law(l0_[s], lmax_[s], 1.0, beta_[s], m_, gamma_[s], d1, d2); // energy at l0 per unit a
+  }
   for (std::size_t s = 0; s < springs_.size(); ++s)
     set_coefficients(s, 0.5 * (mesh.h0[springs_[s][0]] + mesh.h0[springs_[s][1]]));
   scratch_.assign(static_cast<std::size_t>(n), 0.0);
 }
 
 void WlcPowSprings::set_coefficients(std::size_t s, double h) {
-  // eq. 2.9 with k_p = a w(x0) l0^m:  h mu0 = sqrt3 a/(4 l0) [B(x0) + (m+1) w(x0)]
-  a_[s] = h * mu0_ * l0_[s] * coef_;
-  kp_[s] = a_[s] * w0_ * std::pow(l0_[s], m_);
-  double d1, d2;
-  law(l0_[s], lmax_[s], a_[s], kp_[s], m_, u0_[s], d1, d2);
+  const double a = h * alpha_[s];
+  a_[s] = a;
+  kp_[s] = a * beta_[s];
+  u0_[s] = a * gamma_[s];
 }
 
 void WlcPowSprings::update_coefficients(const Particles& particles) {
@@ -132,9 +118,17 @@ void WlcPowSprings::update_coefficients(const Particles& particles) {
     throw std::runtime_error("WlcPowSprings::update_coefficients: particles.thickness has " +
                              std::to_string(particles.thickness.size()) + " entries for " +
                              std::to_string(scratch_.size()) + " particles");
-  for (std::size_t s = 0; s < springs_.size(); ++s)
-    set_coefficients(
-        s, 0.5 * (particles.thickness[springs_[s][0]] + particles.thickness[springs_[s][1]]));
+  const double* h = particles.thickness.data();
+  const std::array<int, 2>* sp = springs_.data();
+  const double *alpha = alpha_.data(), *beta = beta_.data(), *gamma = gamma_.data();
+  double *a = a_.data(), *kp = kp_.data(), *u0 = u0_.data();
+  const std::size_t n_s = springs_.size();
+  for (std::size_t s = 0; s < n_s; ++s) {
+    const double as = 0.5 * (h[sp[s][0]] + h[sp[s][1]]) * alpha[s];
+    a[s] = as;
+    kp[s] = as * beta[s];
+    u0[s] = as * gamma[s];
+  }
 }
 
 void WlcPowSprings::spring_law(std::size_t s, double l, double& u, double& d1, double& d2) const {
@@ -151,16 +145,59 @@ double WlcPowSprings::energy(const Positions& x) const {
   return e;
 }
 
-void WlcPowSprings::add_forces(const Positions& x, Positions& f) const {
-  for (std::size_t s = 0; s < springs_.size(); ++s) {
-    const int i = springs_[s][0], j = springs_[s][1];
-    const Vector3d d = x.col(i) - x.col(j);
-    const double l = d.norm();
-    const double d1 = law_d1(l, inv_lmax_[s], a_[s], kp_[s], m_);
-    const Vector3d fi = (-d1 / l) * d;
-    f.col(i) += fi;
-    f.col(j) -= fi;
+namespace {
+
+/// The add_forces loop for POW exponent M (2 or 1; 0: any m through std::pow). Raw arrays; one
+/// square root and one division per spring on the WLC branch (1/l and 1/(1-x) from 1/(l(1-x))).
+template <int M>
+void wlc_pow_forces(std::size_t n_s, const std::array<int, 2>* sp, const double* inv_lmax,
+                    const double* a, const double* kp, double m, const double* x, double* f) {
+  constexpr double xg = WlcPowSprings::guard_x();
+  const double wg = w_of(xg), dwg = dw_of(xg);
+  for (std::size_t s = 0; s < n_s; ++s) {
+    const int i = 3 * sp[s][0], j = 3 * sp[s][1];
+    const double dx = x[i] - x[j], dy = x[i + 1] - x[j + 1], dz = x[i + 2] - x[j + 2];
+    const double l = std::sqrt(dx * dx + dy * dy + dz * dz);
+    const double xr = l * inv_lmax[s];
+    double il, d1;
+    if (xr <= xg) {
+      const double q = 1.0 / (l * (1.0 - xr)); // 1/(l (1-x))
+      il = (1.0 - xr) * q;
+      const double om = l * q; // 1/(1-x)
+      d1 = a[s] * (0.25 * om * om - 0.25 + xr);
+    } else {
+      il = 1.0 / l;
+      d1 = a[s] * (wg + dwg * (xr - xg));
+    }
+    if constexpr (M == 2)
+      d1 -= kp[s] * il * il;
+    else if constexpr (M == 1)
+      d1 -= kp[s] * il;
+    else
+      d1 -= kp[s] * std::pow(l, -m);
+    const double c = -d1 * il;
+    f[i] += c * dx;
+    f[i + 1] += c * dy;
+    f[i + 2] += c * dz;
+    f[j] -= c * dx;
+    f[j + 1] -= c * dy;
+    f[j + 2] -= c * dz;
   }
+}
+
+} // namespace
+
+void WlcPowSprings::add_forces(const Positions& x, Positions& f) const {
+  const std::size_t n_s = springs_.size();
+  if (m_ == 2.0)
+    wlc_pow_forces<2>(n_s, springs_.data(), inv_lmax_.data(), a_.data(), kp_.data(), m_, x.data(),
+                      f.data());
+  else if (m_ == 1.0)
+    wlc_pow_forces<1>(n_s, springs_.data(), inv_lmax_.data(), a_.data(), kp_.data(), m_, x.data(),
+                      f.data());
+  else
+    wlc_pow_forces<0>(n_s, springs_.data(), inv_lmax_.data(), a_.data(), kp_.data(), m_, x.data(),
+                      f.data());
 }
 
 double WlcPowSprings::stiffness_bound(const Positions& x) const {

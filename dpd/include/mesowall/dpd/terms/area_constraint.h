@@ -38,6 +38,8 @@ class AreaConstraint : public ForceTerm {
  private:
   std::vector<std::array<int, 3>> tri_;
   std::vector<double> a0_, h0_, h_; ///< reference area, reference and frozen thickness
+  std::vector<double> h0a0_;        ///< h_t0 A_0t
+  std::vector<double> c_;           ///< frozen k_a h_t / A_0t (the add_forces coefficient)
   double k_a_;
   mutable std::vector<double> scratch_;
 };

@@ -62,6 +62,8 @@ class WlcPowSprings : public ForceTerm {
   void set_coefficients(std::size_t s, double h);
   std::vector<std::array<int, 2>> springs_;
   std::vector<double> l0_, lmax_, inv_lmax_, a_, kp_, u0_; ///< u0_: energy at l0 (offset)
+  /// Per spring, constant: a = h alpha, k_p = a beta, u0 = a gamma (eq. 2.9 is linear in h).
+  std::vector<double> alpha_, beta_, gamma_;
   double mu0_, ratio_, m_;
   double w0_, coef_; ///< w(x0) and 4/(sqrt3 [B(x0) + (m+1) w(x0)])
   mutable std::vector<double> scratch_;
