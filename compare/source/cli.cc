@@ -7,6 +7,7 @@
 #include "mesowall/compare/case_parser.h"
 #include "mesowall/compare/cauchy_born.h"
 #include "mesowall/compare/convergence.h"
+#include "mesowall/compare/peel_case.h"
 #include "mesowall/compare/report.h"
 #include "mesowall/compare/runner.h"
 
@@ -37,7 +38,8 @@ struct Args {
   std::string cases;
   std::string write_case;
   bool quick = false;
-  int levels = 3;
+  int levels = 4;
+  int threads = 2;
 };
 
 Args parse_args(const std::vector<std::string>& a, std::size_t first,
@@ -93,6 +95,16 @@ Args parse_args(const std::vector<std::string>& a, std::size_t first,
       }
       if (r.levels < 2 || r.levels > 6)
         throw UsageError("--levels must be between 2 and 6");
+    } else if (s == "--threads") {
+      allow(s);
+      const std::string v = next(i, s);
+      try {
+        r.threads = std::stoi(v);
+      } catch (...) {
+        throw UsageError("--threads needs an integer (got '" + v + "')");
+      }
+      if (r.threads < 1 || r.threads > 64)
+        throw UsageError("--threads must be between 1 and 64");
     } else if (s == "--quick") {
       allow(s);
       r.quick = true;
@@ -121,6 +133,16 @@ Case single_case(const Args& a, const std::string& command) {
 }
 
 int cmd_run(const Args& a, std::ostream& out) {
+  if (a.positional.size() == 1 && is_peel_case_file(a.positional[0])) { // peel: peel_case.h
+    const PeelCase pc = parse_peel_case_file(a.positional[0]);
+    PeelCaseOptions po;
+    po.out_dir = a.out;
+    po.quick = a.quick;
+    po.progress = [&](const std::string& s) { out << s << std::endl; };
+    const PeelCaseRun run = run_peel_case(pc, po);
+    out << "wrote " << run.output_dir << std::endl;
+    return 0;
+  }
   const Case c = single_case(a, "run"); // throws CaseError before anything is written
   RunOptions o;
   o.out_dir = a.out;
@@ -149,6 +171,36 @@ std::vector<Case> all_cases(const std::string& dir) {
   return cases;
 }
 
+/// One case per family for the studies of the full verify (tube two-fibre, sheet, four-fibre):
+/// the first by name with the neo_hookean matrix (verifiable to discretization error, SPEC §3)
+/// and a pressure or edge-force load path; else the family's first case.
+std::vector<std::size_t> representative_cases(const std::vector<Case>& cases) {
+  std::map<std::string, std::size_t> best;
+  std::vector<std::string> order;
+  for (std::size_t k = 0; k < cases.size(); ++k) {
+    const Case& c = cases[k];
+    const std::string family = !c.is_tube() ? "sheet"
+                               : c.material.layout == dpd::FibreConfig::Layout::four_fibre
+                                   ? "four-fibre"
+                                   : "tube";
+    auto good = [](const Case& x) {
+      return x.dpd.matrix_model == dpd::MatrixConfig::Model::neo_hookean &&
+             x.loading.protocol != Protocol::axial_force;
+    };
+    auto it = best.find(family);
+    if (it == best.end()) {
+      best[family] = k;
+      order.push_back(family);
+    } else if (!good(cases[it->second]) && good(c)) {
+      it->second = k;
+    }
+  }
+  std::vector<std::size_t> out;
+  for (const auto& f : order)
+    out.push_back(best[f]);
+  return out;
+}
+
 int cmd_verify(const Args& a, std::ostream& out, std::ostream& err) {
   if (!a.positional.empty())
     throw UsageError("verify takes no case file (it runs every case in the case directory)");
@@ -158,36 +210,92 @@ int cmd_verify(const Args& a, std::ostream& out, std::ostream& err) {
   out << "verify" << (a.quick ? " --quick" : "") << ": " << cases.size() << " cases from " << dir
       << " -> " << a.out << std::endl;
   int n_failed = 0;
-  std::vector<std::pair<std::string, double>> times;
-  for (std::size_t k = 0; k < cases.size(); ++k) {
-    RunOptions o;
-    o.out_dir = a.out;
-    o.models = a.models;
-    o.quick = a.quick;
-    o.progress = [&](const std::string& s) {
-      out << "[" << std::setw(2) << k + 1 << "/" << cases.size() << " " << std::setw(8)
-          << elapsed(t0) << "] " << s << std::endl;
-    };
-    try {
-      const CaseRun run = run_case(cases[k], o);
-      for (const auto& r : run.runs)
-        n_failed += r.status == "failed";
-      times.emplace_back(cases[k].name, run.wall_seconds);
-    } catch (const std::exception& e) {
-      err << "mesowall verify: case " << cases[k].name << ": " << e.what() << std::endl;
-      ++n_failed;
+  RunOptions o;
+  o.out_dir = a.out;
+  o.models = a.models;
+  o.quick = a.quick;
+  o.n_threads = a.threads;
+  std::size_t n_done = 0;
+  o.progress = [&](const std::string& s) {
+    out << "[" << std::setw(8) << elapsed(t0) << "] " << s << std::endl;
+  };
+  // Full verify: the refinement and work-precision studies of one case per family run in the
+  // same batch as the cases (both cores busy; runs equal to a case's are reused).
+  std::vector<StudyPlan> plans;
+  std::vector<Case> batch = cases;
+  if (!a.quick)
+    for (std::size_t k : representative_cases(cases)) {
+      StudyOptions so;
+      so.dpd_levels = a.levels;
+      so.fe_levels = 3;
+      so.fe_degrees = {1, 2};
+      so.dpd_tolerances = {1e-2, 1e-4, 1e-6, cases[k].dpd.force_tolerance};
+      std::sort(so.dpd_tolerances.begin(), so.dpd_tolerances.end());
+      so.dpd_tolerances.erase(std::unique(so.dpd_tolerances.begin(), so.dpd_tolerances.end()),
+                              so.dpd_tolerances.end());
+      plans.push_back(plan_study(cases[k], so));
+      batch.insert(batch.end(), plans.back().variants.begin(), plans.back().variants.end());
+      out << "verify: studies of " << cases[k].name << ": " << plans.back().variants.size()
+          << " variants" << std::endl;
+    }
+  o.n_written = static_cast<long>(cases.size());
+  std::vector<CaseRun> runs;
+  try {
+    runs = run_cases(batch, o, [&](const CaseRun& run) {
+      ++n_done;
+      out << "[" << std::setw(8) << elapsed(t0) << "] done " << n_done << "/" << batch.size() << " "
+          << run.c.name << ": models " << std::fixed << std::setprecision(1) << run.wall_seconds
+          << " s, elapsed " << run.elapsed_seconds << " s"
+          << (run.output_dir.empty() ? "" : " -> " + run.output_dir) << std::endl;
+    });
+  } catch (const std::exception& e) {
+    err << "mesowall verify: " << e.what() << std::endl;
+    ++n_failed;
+  }
+  for (std::size_t k = 0; k < runs.size() && k < cases.size(); ++k)
+    for (const auto& r : runs[k].runs)
+      if (r.status == "failed") {
+        ++n_failed;
+        err << "mesowall verify: " << runs[k].c.name << " " << to_string(r.model)
+            << " failed: " << r.message << std::endl;
+      }
+  const double seconds_models =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  out << "verify: models of " << batch.size() << " runs done in " << elapsed(t0) << " ("
+      << o.n_threads << " threads)" << std::endl;
+  // Studies: tables on the output, CSVs for the plots and the report.
+  if (runs.size() == batch.size()) {
+    std::size_t first = cases.size();
+    for (const auto& plan : plans) {
+      std::vector<CaseRun> part(runs.begin() + static_cast<long>(first),
+                                runs.begin() + static_cast<long>(first + plan.variants.size()));
+      first += plan.variants.size();
+      const StudyResult r = assemble_study(plan, part);
+      for (const auto& st : r.studies)
+        out << st.text_table();
+      for (const auto& f : r.failures)
+        err << "mesowall verify: study run failed (left out of the fit): " << f << std::endl;
+      for (const auto& f : write_study(a.out, plan.base, r))
+        out << "wrote " << f << std::endl;
     }
   }
-  if (!a.quick)
-    out << "verify: convergence studies are run by `mesowall convergence CASE.prm`" << std::endl;
-  // The report of "analysis": figures and report.md from the CSVs.
+  // The report: figures and report.md from the CSVs.
   try {
     ReportData data = collect_results(a.out, cases);
-    data.total_seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    data.total_seconds = seconds_models;
+    std::ostringstream note;
+    note << "Command: `mesowall verify" << (a.quick ? " --quick" : "") << "` with " << o.n_threads
+         << " threads; models of " << cases.size() << " cases"
+         << (plans.empty()
+                 ? ""
+                 : " and " + std::to_string(batch.size() - cases.size()) + " study variants")
+         << " took " << std::fixed << std::setprecision(1) << seconds_models << " s wall.";
+    data.notes.push_back(note.str());
     if (!make_plots(a.out))
       err << "mesowall verify: plots were not made (see above); the report has no figures"
           << std::endl;
+    data.total_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     write_report(a.out, data);
     out << "report: " << (fs::path(a.out) / "report.md").string() << std::endl;
   } catch (const std::exception& e) {
@@ -198,61 +306,39 @@ int cmd_verify(const Args& a, std::ostream& out, std::ostream& err) {
   return n_failed ? 1 : 0;
 }
 
-/// Refinement study of one case: DPD against the GOH membrane (or the case's reference) over
-/// DPD refinement levels, and (tubes) FE against the thick wall over FE refinement levels.
-int cmd_convergence(const Args& a, std::ostream& out) {
+/// Refinement studies of one case: DPD against its continuum limit over --levels levels (each
+/// about 4x the particles), FE against the thick wall (sheet: the membrane) over refinements;
+/// fitted orders; the runs use both cores (run_cases).
+int cmd_convergence(const Args& a, std::ostream& out, std::ostream& err) {
   const Case c = single_case(a, "convergence");
-  const auto quantities = compared_quantities(c);
-  std::vector<Model> models = a.models.empty() ? std::vector<Model>{Model::dpd} : a.models;
-  fs::create_directories(a.out);
-  for (Model m : models) {
+  const auto t0 = std::chrono::steady_clock::now();
+  StudyOptions so;
+  so.dpd_levels = a.levels;
+  so.fe_levels = std::min(a.levels, 4);
+  so.fe_degrees = {c.continuum.fe_degree};
+  so.dpd = a.models.empty();
+  so.fe = a.models.empty();
+  for (Model m : a.models) {
     if (m != Model::dpd && m != Model::fe)
       throw UsageError("convergence studies exist for --model dpd and fe only");
-    if (m == Model::fe && !c.is_tube())
-      continue;
-    const Model ref_model =
-        m == Model::fe
-            ? Model::thickwall
-            : (c.dpd.matrix_model == dpd::MatrixConfig::Model::wlc_pow ? Model::cauchy_born
-                                                                       : Model::membrane);
-    const ModelResult ref = run_model(c, ref_model);
-    if (!ref.ok())
-      throw std::runtime_error("reference " + to_string(ref_model) + " failed: " + ref.message);
-    ConvergenceStudy study;
-    study.name = c.name + " " + to_string(m) + " vs " + to_string(ref_model);
-    study.size_label = m == Model::dpd ? "particles" : "dofs";
-    for (int level = 0; level < a.levels; ++level) {
-      Case cl = c;
-      if (m == Model::dpd)
-        cl.dpd.refinement = level;
-      else
-        cl.continuum.fe_refinement = level;
-      const ModelResult r = run_model(cl, m);
-      out << "  " << to_string(m) << " level " << level << ": " << r.status << ", " << std::fixed
-          << std::setprecision(2) << r.wall_seconds << " s" << std::endl;
-      if (!r.ok())
-        break;
-      ConvergenceLevel lv;
-      lv.level = level;
-      lv.h = m == Model::dpd
-                 ? c.dpd.l0 / (1 << level)
-                 : c.geometry.thickness / (c.continuum.fe_n_radial_cells * (1 << level));
-      lv.n_unknowns = m == Model::dpd ? r.n_particles : r.n_dofs;
-      lv.wall_seconds = r.wall_seconds;
-      for (const auto& [q, by_range] : quantities)
-        lv.errors[q] =
-            max_error(r.table, ref.table, q, by_range ? ErrorNorm::range : ErrorNorm::relative);
-      study.levels.push_back(lv);
-    }
-    out << study.text_table() << std::endl;
-    if (study.levels.size() >= 2) {
-      const fs::path csv =
-          fs::path(a.out) / ("convergence_" + c.name + "_" + to_string(m) + ".csv");
-      study.to_table().write_csv(csv.string());
-      out << "wrote " << csv.string() << std::endl;
-    }
+    (m == Model::dpd ? so.dpd : so.fe) = true;
   }
-  return 0;
+  const StudyPlan plan = plan_study(c, so);
+  RunOptions o;
+  o.write = false;
+  o.n_threads = a.threads;
+  o.progress = [&](const std::string& s) {
+    out << "[" << std::setw(8) << elapsed(t0) << "] " << s << std::endl;
+  };
+  const StudyResult r = assemble_study(plan, run_cases(plan.variants, o));
+  for (const auto& st : r.studies)
+    out << st.text_table() << std::endl;
+  for (const auto& f : r.failures)
+    err << "mesowall convergence: failed (left out of the fit): " << f << std::endl;
+  for (const auto& f : write_study(a.out, c, r))
+    out << "wrote " << f << std::endl;
+  out << "convergence: " << plan.variants.size() << " runs, " << elapsed(t0) << std::endl;
+  return r.failures.empty() ? 0 : 1;
 }
 
 int cmd_calibrate(const Args& a, std::ostream& out) {
@@ -261,8 +347,9 @@ int cmd_calibrate(const Args& a, std::ostream& out) {
   out << r.summary() << std::endl;
   const fs::path dir = fs::path(a.out) / c.name;
   fs::create_directories(dir);
-  write_calibration_csv(r, (dir / "calibration.csv").string());
-  out << "wrote " << (dir / "calibration.csv").string() << std::endl;
+  // calibration.csv, cauchy_born_calibrated.csv, error_budget.csv (compare/calibrate.h)
+  for (const auto& f : write_calibration_outputs(c, r, dir.string()))
+    out << "wrote " << f << std::endl;
   if (!a.write_case.empty()) {
     write_calibrated_case_file(c, r, a.write_case);
     out << "wrote " << a.write_case << std::endl;
@@ -291,13 +378,17 @@ commands:
       run the models of one case (default: every model the case names; M is one of
       dpd, membrane, thickwall, fe, cauchy_born) and write DIR/<case>/<model>.csv and
       DIR/<case>/summary.json (DIR default: results)
-  verify [--quick] [--out DIR] [--cases DIR] [--model M,...]
-      run every case in the case directory (default ./cases), one progress line per case
-      and model, then the plots and DIR/report.md
-  convergence CASE.prm [--model dpd|fe] [--levels N] [--out DIR]
-      refinement study: DPD against its membrane reference over N refinement levels
-      (each about 4x the particles), FE against the thick wall; fitted orders;
-      DIR/convergence_<case>_<model>.csv
+  verify [--quick] [--out DIR] [--cases DIR] [--model M,...] [--threads N] [--levels N]
+      run every case in the case directory (default ./cases) at the paper's resolution, N
+      models at a time (default 2; the FE on the main thread), one progress line per case
+      and model, then the plots and DIR/report.md. Without --quick also the refinement and
+      work-precision studies of one case per family (tube two-fibre, sheet, four-fibre):
+      DIR/convergence_<case>_<dpd|fe_q1|fe_q2>.csv, DIR/work_precision_<case>.csv
+  convergence CASE.prm [--model dpd|fe] [--levels N] [--out DIR] [--threads N]
+      refinement studies of one case: DPD against its continuum limit (GOH membrane for
+      neo_hookean, Cauchy-Born membrane for wlc_pow) over N levels (default 4, each about
+      4x the particles), FE against the thick wall (sheets: the membrane) over refinements;
+      fitted orders; DIR/convergence_<case>_<model>.csv, DIR/work_precision_<case>.csv
   calibrate CASE.prm [--out DIR] [--write-case FILE.prm]
       fit k_a and l_max/l0 of a wlc_pow case to the GOH membrane (Cauchy-Born, no particle
       run); DIR/<case>/calibration.csv and optionally a calibrated copy of the case file
@@ -324,11 +415,14 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
       return 0;
     }
     if (cmd == "run")
-      return cmd_run(parse_args(args, 1, {"--model", "--out"}), out);
+      return cmd_run(parse_args(args, 1, {"--model", "--out", "--quick"}), out);
     if (cmd == "verify")
-      return cmd_verify(parse_args(args, 1, {"--quick", "--out", "--cases", "--model"}), out, err);
+      return cmd_verify(
+          parse_args(args, 1, {"--quick", "--out", "--cases", "--model", "--threads", "--levels"}),
+          out, err);
     if (cmd == "convergence")
-      return cmd_convergence(parse_args(args, 1, {"--model", "--levels", "--out"}), out);
+      return cmd_convergence(parse_args(args, 1, {"--model", "--levels", "--out", "--threads"}),
+                             out, err);
     if (cmd == "calibrate")
       return cmd_calibrate(parse_args(args, 1, {"--out", "--write-case"}), out);
     if (cmd == "template") {

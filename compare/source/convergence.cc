@@ -3,8 +3,12 @@
 
 #include "mesowall/compare/convergence.h"
 
+#include "mesowall/compare/cauchy_born.h"
+
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <iomanip>
 #include <limits>
 #include <sstream>
@@ -195,6 +199,220 @@ Table ConvergenceStudy::to_table() const {
     t.add_row(r);
   }
   return t;
+}
+
+void write_work_precision_csv(const std::vector<WorkPoint>& points, const std::string& path) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream o(tmp);
+    if (!o)
+      throw std::runtime_error("cannot write " + tmp);
+    o << "series,parameter,value,n,wall_s,error\n" << std::setprecision(10);
+    for (const auto& p : points)
+      o << p.series << ',' << p.parameter << ',' << p.value << ',' << p.n_unknowns << ','
+        << p.wall_seconds << ',' << p.error << '\n';
+    if (!o)
+      throw std::runtime_error("error while writing " + tmp);
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+std::vector<WorkPoint> read_work_precision_csv(const std::string& path) {
+  std::ifstream in(path);
+  if (!in)
+    throw std::runtime_error("cannot read " + path);
+  std::vector<WorkPoint> out;
+  std::string line;
+  std::getline(in, line); // header
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    for (std::string cell; std::getline(ss, cell, ',');)
+      cells.push_back(cell);
+    if (cells.size() != 6)
+      continue;
+    WorkPoint p;
+    p.series = cells[0];
+    p.parameter = cells[1];
+    p.value = std::strtod(cells[2].c_str(), nullptr);
+    p.n_unknowns = std::strtol(cells[3].c_str(), nullptr, 10);
+    p.wall_seconds = std::strtod(cells[4].c_str(), nullptr);
+    p.error = std::strtod(cells[5].c_str(), nullptr);
+    out.push_back(p);
+  }
+  return out;
+}
+
+namespace {
+
+/// The continuum limit the DPD converges to: Cauchy-Born membrane of its own lattice (wlc_pow),
+/// the GOH membrane (neo_hookean, whose Cauchy-Born limit it is exactly).
+Model dpd_reference(const Case& c) {
+  return c.dpd.matrix_model == dpd::MatrixConfig::Model::wlc_pow ? Model::cauchy_born
+                                                                 : Model::membrane;
+}
+
+Model fe_reference(const Case& c) {
+  return c.is_tube() ? Model::thickwall : Model::membrane;
+}
+
+/// Matrix particles of the case's mesh, estimated from its area and l0 (equilateral lattice).
+double estimated_matrix_particles(const Case& c) {
+  const double area = c.is_tube() ? 2.0 * M_PI * c.geometry.radius * c.geometry.length
+                                  : c.geometry.width * c.geometry.length;
+  const double l = c.dpd.l0 / std::ldexp(1.0, c.dpd.refinement);
+  return area / (l * l * std::sqrt(3.0) / 2.0);
+}
+
+std::string tol_label(double t) {
+  std::ostringstream o;
+  o << std::scientific << std::setprecision(0) << t;
+  return o.str();
+}
+
+} // namespace
+
+int dpd_coarsening_shift(const Case& c) {
+  int s = 0;
+  for (double n = estimated_matrix_particles(c); n > 400.0 && s < 4; n /= 4.0)
+    ++s;
+  return s;
+}
+
+StudyPlan plan_study(const Case& c, const StudyOptions& options) {
+  StudyPlan plan;
+  plan.base = c;
+  plan.options = options;
+  const Model dref = dpd_reference(c), fref = fe_reference(c);
+  if (options.dpd) {
+    const int shift = dpd_coarsening_shift(c);
+    for (int k = 0; k < options.dpd_levels; ++k) {
+      Case v = c;
+      v.name = c.name + "-dpd-l" + std::to_string(k);
+      v.models = {Model::dpd, dref};
+      v.comparison.reference = to_string(dref);
+      const double scale = k < shift ? std::ldexp(1.0, shift - k) : 1.0;
+      v.dpd.l0 = c.dpd.l0 * scale;
+      if (v.dpd.fibre_l0 > 0)
+        v.dpd.fibre_l0 = c.dpd.fibre_l0 * scale;
+      v.dpd.refinement = c.dpd.refinement + std::max(0, k - shift);
+      StudyPlan::Entry e{"dpd_level", 0, static_cast<double>(k), k,
+                         v.dpd.l0 / std::ldexp(1.0, v.dpd.refinement)};
+      plan.variants.push_back(v);
+      plan.entries.push_back(e);
+    }
+    for (double tol : options.dpd_tolerances) {
+      Case v = c;
+      v.name = c.name + "-dpd-tol" + tol_label(tol);
+      v.models = {Model::dpd, dref};
+      v.comparison.reference = to_string(dref);
+      v.dpd.force_tolerance = tol;
+      plan.variants.push_back(v);
+      plan.entries.push_back({"dpd_tol", 0, tol, 0, c.dpd.l0 / std::ldexp(1.0, c.dpd.refinement)});
+    }
+  }
+  if (options.fe)
+    for (int d : options.fe_degrees)
+      for (int r = 0; r < options.fe_levels; ++r) {
+        Case v = c;
+        v.name = c.name + "-fe-q" + std::to_string(d) + "-l" + std::to_string(r);
+        v.models = {Model::fe, fref};
+        v.comparison.reference = to_string(fref);
+        v.continuum.fe_degree = d;
+        v.continuum.fe_refinement = c.continuum.fe_refinement + r;
+        const double n = std::ldexp(1.0, v.continuum.fe_refinement);
+        const double h = c.is_tube() ? c.geometry.thickness / (c.continuum.fe_n_radial_cells * n)
+                                     : 0.5 * c.geometry.width / (c.continuum.fe_n_axial_cells * n);
+        plan.variants.push_back(v);
+        plan.entries.push_back({"fe_level", d, static_cast<double>(r), r, h});
+      }
+  return plan;
+}
+
+StudyResult assemble_study(const StudyPlan& plan, const std::vector<CaseRun>& runs) {
+  if (runs.size() != plan.variants.size())
+    throw std::invalid_argument("assemble_study: " + std::to_string(runs.size()) + " runs for " +
+                                std::to_string(plan.variants.size()) + " variants");
+  const Case& c = plan.base;
+  const auto quantities = compared_quantities(c);
+  StudyResult out;
+  std::map<std::string, ConvergenceStudy> studies;
+  std::vector<std::string> order;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const auto& e = plan.entries[i];
+    const bool is_dpd = e.kind != "fe_level";
+    const Model m = is_dpd ? Model::dpd : Model::fe;
+    const Model ref = is_dpd ? dpd_reference(c) : fe_reference(c);
+    const ModelResult* r = runs[i].find(m);
+    const ModelResult* rr = runs[i].find(ref);
+    if (!r || !rr || !r->ok() || !rr->ok()) {
+      const ModelResult* bad = (!r || !r->ok()) ? r : rr;
+      out.failures.push_back(plan.variants[i].name + ": " +
+                             (bad ? bad->status + " " + bad->message : "not run"));
+      continue;
+    }
+    ConvergenceLevel lv;
+    lv.level = e.level;
+    lv.h = e.h;
+    lv.n_unknowns = is_dpd ? r->n_particles : r->n_dofs;
+    lv.wall_seconds = r->wall_seconds;
+    double worst = 0.0;
+    for (const auto& [q, by_range] : quantities) {
+      const double err =
+          max_error(r->table, rr->table, q, by_range ? ErrorNorm::range : ErrorNorm::relative);
+      lv.errors[q] = err;
+      if (std::isfinite(err))
+        worst = std::max(worst, err);
+      else if (std::isinf(err))
+        worst = err;
+    }
+    WorkPoint wp;
+    wp.n_unknowns = lv.n_unknowns;
+    wp.wall_seconds = lv.wall_seconds;
+    wp.error = worst;
+    wp.value = e.value;
+    if (e.kind == "dpd_tol") {
+      wp.series = "DPD tolerance (level 0)";
+      wp.parameter = "tol";
+    } else {
+      wp.series = is_dpd ? "DPD particles" : "FE Q" + std::to_string(e.degree) + " refinement";
+      wp.parameter = "level";
+      const std::string key = is_dpd ? "dpd" : "fe_q" + std::to_string(e.degree);
+      if (!studies.count(key)) {
+        order.push_back(key);
+        ConvergenceStudy& st = studies[key];
+        st.name = c.name + " " + (is_dpd ? std::string("dpd") : "fe Q" + std::to_string(e.degree)) +
+                  " vs " + to_string(ref);
+        st.size_label = is_dpd ? "particles" : "dofs";
+      }
+      studies[key].levels.push_back(lv);
+    }
+    out.work_precision.push_back(wp);
+  }
+  for (const auto& k : order) {
+    out.study_keys.push_back(k);
+    out.studies.push_back(studies[k]);
+  }
+  return out;
+}
+
+std::vector<std::string> write_study(const std::string& dir, const Case& c, const StudyResult& r) {
+  namespace fs = std::filesystem;
+  fs::create_directories(dir);
+  std::vector<std::string> written;
+  for (std::size_t i = 0; i < r.studies.size(); ++i) {
+    if (r.studies[i].levels.empty())
+      continue;
+    const fs::path p = fs::path(dir) / ("convergence_" + c.name + "_" + r.study_keys[i] + ".csv");
+    r.studies[i].to_table().write_csv(p.string());
+    written.push_back(p.string());
+  }
+  if (!r.work_precision.empty()) {
+    const fs::path p = fs::path(dir) / ("work_precision_" + c.name + ".csv");
+    write_work_precision_csv(r.work_precision, p.string());
+    written.push_back(p.string());
+  }
+  return written;
 }
 
 } // namespace mesowall::compare

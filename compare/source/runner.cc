@@ -16,11 +16,17 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
+#include <deque>
 #include <filesystem>
 #include <iomanip>
+#include <map>
+#include <mutex>
 #include <sstream>
+#include <thread>
 
 namespace mesowall::compare {
 
@@ -302,32 +308,37 @@ ModelResult run_model(const Case& c, Model m, const RunOptions&) {
   return r;
 }
 
-CaseRun run_case(const Case& c, const RunOptions& options) {
-  const auto t0 = std::chrono::steady_clock::now();
-  CaseRun out;
-  out.c = c;
+namespace {
+
+/// The models of a case in run order: the reference first, so that pairs are "model against
+/// reference" where possible.
+std::vector<Model> ordered_models(const Case& c, const RunOptions& options) {
   std::vector<Model> models = options.models.empty() ? c.models : options.models;
-  // The reference first, so that pairs are "model against reference" where possible.
   const Model ref = model_from_string(c.comparison.reference);
   if (auto it = std::find(models.begin(), models.end(), ref); it != models.end())
     std::rotate(models.begin(), it, it + 1);
-  for (Model m : models) {
-    ModelResult r = run_model(c, m, options);
-    if (options.progress) {
-      std::ostringstream o;
-      o << std::left << std::setw(22) << c.name << " " << std::setw(12) << to_string(m) << " "
-        << std::setw(15) << r.status << " " << std::right << std::setw(9)
-        << fmt_seconds(r.wall_seconds);
-      if (r.n_particles)
-        o << "  " << r.n_particles << " particles";
-      if (r.n_dofs)
-        o << "  " << r.n_dofs << " DoFs";
-      if (!r.ok() && !r.message.empty())
-        o << "  (" << r.message.substr(0, 160) << ")";
-      options.progress(o.str());
-    }
-    out.runs.push_back(std::move(r));
-  }
+  return models;
+}
+
+/// The progress line of one model run.
+std::string progress_line(const Case& c, const ModelResult& r) {
+  std::ostringstream o;
+  o << std::left << std::setw(22) << c.name << " " << std::setw(12) << to_string(r.model) << " "
+    << std::setw(15) << r.status << " " << std::right << std::setw(9)
+    << fmt_seconds(r.wall_seconds);
+  if (r.n_particles)
+    o << "  " << r.n_particles << " particles";
+  if (r.n_dofs)
+    o << "  " << r.n_dofs << " DoFs";
+  if (!r.reused_from.empty())
+    o << "  (reused: same inputs as " << r.reused_from << ")";
+  if (!r.message.empty() && !r.ok())
+    o << "  (" << r.message.substr(0, 160) << ")";
+  return o.str();
+}
+
+/// Pairs, total time and (if asked) the outputs of a case whose models have all run.
+void finish_case(CaseRun& out, const RunOptions& options, bool write) {
   for (std::size_t i = 0; i < out.runs.size(); ++i)
     for (std::size_t j = i + 1; j < out.runs.size(); ++j) {
       const auto& b = out.runs[i];
@@ -344,10 +355,226 @@ CaseRun run_case(const Case& c, const RunOptions& options) {
       }
       out.pairs.push_back(std::move(p));
     }
-  out.wall_seconds = seconds_since(t0);
-  if (options.write)
+  out.wall_seconds = 0.0;
+  for (const auto& r : out.runs)
+    if (r.reused_from.empty())
+      out.wall_seconds += r.wall_seconds;
+  if (options.write && write)
     out.output_dir = write_case_outputs(out, options.out_dir);
+}
+
+} // namespace
+
+std::string model_input_key(const Case& c, Model m) {
+  std::ostringstream k;
+  k << std::setprecision(17) << to_string(m) << '|';
+  const auto& g = c.geometry;
+  k << static_cast<int>(g.kind) << ' ' << g.radius << ' ' << g.length << ' ' << g.width << ' '
+    << g.thickness << '|';
+  const auto& mt = c.material;
+  k << static_cast<int>(mt.layout) << ' ' << mt.mu0 << ' ' << mt.alpha_deg << ' ' << mt.diagonal.k1
+    << ' ' << mt.diagonal.k2 << ' ' << mt.circumferential.k1 << ' ' << mt.circumferential.k2 << ' '
+    << mt.axial.k1 << ' ' << mt.axial.k2 << ' ' << mt.kappa << '|';
+  const auto& l = c.loading;
+  k << static_cast<int>(l.protocol) << ' ' << l.pressure_in_mmHg << ' ' << l.max_load << ' '
+    << l.n_steps << ' ' << l.fixed_pressure_kPa << ' ' << l.axial_stretch << ' '
+    << l.n_preload_steps << ' ' << l.closed_vessel_axial_force << '|';
+  if (m == Model::thickwall || m == Model::fe) {
+    const auto& n = c.continuum;
+    k << n.thick_wall_points << ' ' << n.fe_bulk_ratio << '|';
+    if (m == Model::fe)
+      k << n.fe_refinement << ' ' << n.fe_degree << ' ' << n.fe_n_axial_cells << ' '
+        << n.fe_n_radial_cells << ' ' << n.fe_n_circumferential_cells << '|';
+  }
+  if (m == Model::cauchy_born || m == Model::dpd) { // the lattice of the DPD side
+    const auto& d = c.dpd;
+    k << static_cast<int>(d.matrix_model) << ' ' << d.l0 << ' ' << d.fibre_l0 << ' ' << d.refinement
+      << ' ' << d.k_a << ' ' << d.l_max_ratio << ' ' << d.pow_exponent << ' ' << d.k_mf << '|';
+  }
+  if (m == Model::dpd) // the particle run itself (deterministic: equal inputs, equal result)
+    k << static_cast<int>(c.dpd.method) << ' ' << c.dpd.force_tolerance << ' '
+      << c.dpd.max_iterations << ' ' << c.dpd.n_threads << '|';
+  return k.str();
+}
+
+CaseRun run_case(const Case& c, const RunOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  CaseRun out;
+  out.c = c;
+  for (Model m : ordered_models(c, options)) {
+    ModelResult r = run_model(c, m, options);
+    if (options.progress)
+      options.progress(progress_line(c, r));
+    out.runs.push_back(std::move(r));
+  }
+  finish_case(out, options, true);
+  out.elapsed_seconds = seconds_since(t0);
   return out;
+}
+
+std::vector<CaseRun> run_cases(const std::vector<Case>& cases, const RunOptions& options,
+                               const std::function<void(const CaseRun&)>& on_case) {
+  struct Task {
+    std::size_t case_index = 0, slot = 0;
+    Model model = Model::membrane;
+    int duplicate_of = -1; ///< index of the task whose result is reused
+  };
+  std::vector<CaseRun> runs(cases.size());
+  std::vector<Task> tasks;
+  std::vector<int> remaining(cases.size(), 0);
+  std::vector<std::chrono::steady_clock::time_point> started(cases.size());
+  std::vector<bool> case_started(cases.size(), false);
+  std::map<std::string, int> first_with_key;
+  for (std::size_t k = 0; k < cases.size(); ++k) {
+    runs[k].c = cases[k];
+    const auto models = ordered_models(cases[k], options);
+    runs[k].runs.resize(models.size());
+    remaining[k] = static_cast<int>(models.size());
+    for (std::size_t j = 0; j < models.size(); ++j) {
+      Task t{k, j, models[j], -1};
+      const std::string key = model_input_key(cases[k], models[j]);
+      if (!key.empty()) {
+        auto [it, fresh] = first_with_key.emplace(key, static_cast<int>(tasks.size()));
+        if (!fresh)
+          t.duplicate_of = it->second;
+      }
+      tasks.push_back(t);
+    }
+  }
+  // Expected cost: DPD and FE first (long), the algebraic references last.
+  auto cost_rank = [](Model m) {
+    switch (m) {
+    case Model::dpd:
+      return 0;
+    case Model::fe:
+      return 1;
+    case Model::cauchy_born:
+      return 2;
+    case Model::thickwall:
+      return 3;
+    case Model::membrane:
+      return 4;
+    }
+    return 5;
+  };
+  std::deque<int> fe_queue, other_queue;
+  {
+    std::vector<int> order;
+    for (std::size_t i = 0; i < tasks.size(); ++i)
+      if (tasks[i].duplicate_of < 0)
+        order.push_back(static_cast<int>(i));
+    // Within a kind, the largest first (longest-processing-time scheduling): DPD by
+    // estimated particles x load steps, FE by refinement and degree.
+    auto size = [&](int i) {
+      const Case& c = cases[tasks[i].case_index];
+      if (tasks[i].model == Model::fe)
+        return std::ldexp(1.0, 3 * c.continuum.fe_refinement) * c.continuum.fe_degree *
+               (c.loading.n_steps + 1);
+      const double area = c.is_tube() ? 2.0 * M_PI * c.geometry.radius * c.geometry.length
+                                      : c.geometry.width * c.geometry.length;
+      const double l = c.dpd.l0 / std::ldexp(1.0, c.dpd.refinement);
+      return std::pow(area / (l * l), 1.2) * (c.loading.n_steps + 1 + c.n_preload_steps()) /
+             std::max(1e-12, std::pow(c.dpd.force_tolerance, 0.05));
+    };
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+      const int ra = cost_rank(tasks[a].model), rb = cost_rank(tasks[b].model);
+      return ra != rb ? ra < rb : size(a) > size(b);
+    });
+    for (int i : order)
+      (tasks[i].model == Model::fe ? fe_queue : other_queue).push_back(i);
+  }
+  std::vector<std::vector<int>> duplicates(tasks.size());
+  for (std::size_t i = 0; i < tasks.size(); ++i)
+    if (tasks[i].duplicate_of >= 0)
+      duplicates[tasks[i].duplicate_of].push_back(static_cast<int>(i));
+
+  std::mutex mutex;           // queues, runs, remaining, progress, on_case
+  std::exception_ptr failure; // an I/O failure while writing a case
+  auto complete = [&](int ti, ModelResult r) {
+    // Called without the lock held; stores r (and its reuses) and finishes complete cases.
+    std::vector<std::size_t> finished;
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      const Task& t = tasks[ti];
+      if (options.progress)
+        options.progress(progress_line(cases[t.case_index], r));
+      for (int d : duplicates[ti]) {
+        const Task& td = tasks[d];
+        ModelResult copy = r; // equal inputs: the table is already in td's output contract
+        copy.reused_from = cases[t.case_index].name;
+        if (options.progress)
+          options.progress(progress_line(cases[td.case_index], copy));
+        runs[td.case_index].runs[td.slot] = std::move(copy);
+        if (--remaining[td.case_index] == 0)
+          finished.push_back(td.case_index);
+      }
+      runs[t.case_index].runs[t.slot] = std::move(r);
+      if (--remaining[t.case_index] == 0)
+        finished.push_back(t.case_index);
+    }
+    for (std::size_t k : finished) {
+      try {
+        finish_case(runs[k], options,
+                    options.n_written < 0 || static_cast<long>(k) < options.n_written);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (!failure)
+          failure = std::current_exception();
+      }
+      std::lock_guard<std::mutex> lock(mutex);
+      runs[k].elapsed_seconds = seconds_since(started[k]);
+      if (on_case)
+        on_case(runs[k]);
+    }
+  };
+  auto take = [&](bool may_run_fe) -> int {
+    std::lock_guard<std::mutex> lock(mutex);
+    std::deque<int>* q = nullptr;
+    if (may_run_fe && !fe_queue.empty())
+      q = &fe_queue;
+    else if (!other_queue.empty())
+      q = &other_queue;
+    if (!q)
+      return -1;
+    const int ti = q->front();
+    q->pop_front();
+    const std::size_t k = tasks[ti].case_index;
+    if (!case_started[k]) {
+      case_started[k] = true;
+      started[k] = std::chrono::steady_clock::now();
+      for (int d : duplicates[ti]) // a reusing case starts when its shared result does
+        if (!case_started[tasks[d].case_index]) {
+          case_started[tasks[d].case_index] = true;
+          started[tasks[d].case_index] = started[k];
+        }
+    }
+    return ti;
+  };
+  auto work = [&](bool main_thread) {
+    for (int ti; (ti = take(main_thread)) >= 0;) {
+      const Task& t = tasks[ti];
+      complete(ti, run_model(cases[t.case_index], t.model, options));
+    }
+  };
+  const int n_threads = options.n_threads > 0 ? options.n_threads : 2;
+  std::vector<std::thread> workers;
+  for (int i = 1; i < n_threads; ++i)
+    workers.emplace_back(work, false);
+  work(true);
+  for (auto& w : workers)
+    w.join();
+  // Cases with no unique task (all reused from a case that has finished) are done above; cases
+  // with no model at all:
+  for (std::size_t k = 0; k < cases.size(); ++k)
+    if (runs[k].runs.empty()) {
+      finish_case(runs[k], options,
+                  options.n_written < 0 || static_cast<long>(k) < options.n_written);
+      if (on_case)
+        on_case(runs[k]);
+    }
+  if (failure)
+    std::rethrow_exception(failure);
+  return runs;
 }
 
 std::string summary_json(const CaseRun& run) {
@@ -362,6 +589,7 @@ std::string summary_json(const CaseRun& run) {
   w.key("matrix_model")
       .value(c.dpd.matrix_model == dpd::MatrixConfig::Model::wlc_pow ? "wlc_pow" : "neo_hookean");
   w.key("wall_seconds").value(run.wall_seconds);
+  w.key("elapsed_seconds").value(run.elapsed_seconds);
   w.key("models").begin_object();
   for (const auto& r : run.runs) {
     w.key(to_string(r.model)).begin_object();
@@ -369,7 +597,12 @@ std::string summary_json(const CaseRun& run) {
     if (!r.message.empty())
       w.key("message").value(r.message);
     w.key("csv").value(r.table.rows.empty() ? "" : to_string(r.model) + ".csv");
-    w.key("wall_seconds").value(r.wall_seconds);
+    // A reused result cost this case nothing; its own run's time is kept beside it.
+    w.key("wall_seconds").value(r.reused_from.empty() ? r.wall_seconds : 0.0);
+    if (!r.reused_from.empty()) {
+      w.key("reused_from").value(r.reused_from);
+      w.key("original_wall_seconds").value(r.wall_seconds);
+    }
     if (r.n_particles)
       w.key("n_particles").value(r.n_particles);
     if (r.n_dofs)

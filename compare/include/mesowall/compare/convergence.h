@@ -5,7 +5,9 @@
 /// ConvergenceTable-like text table (deal.II's layout: value columns plus reduction rates).
 
 #include "mesowall/common/table.h"
+#include "mesowall/compare/runner.h"
 
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -68,5 +70,76 @@ struct ConvergenceStudy {
   /// The same as a Table (columns level, h_mm, n, wall_s, error_<q>...) for CSV and the plots.
   Table to_table() const;
 };
+
+/// One point of a work-precision diagram: what an error level costs in wall time.
+struct WorkPoint {
+  std::string series;    ///< e.g. "DPD particles", "DPD tolerance", "FE Q2 refinement"
+  std::string parameter; ///< the parameter varied along the series ("level", "tol", ...)
+  double value = 0.0;    ///< its value
+  long n_unknowns = 0;   ///< particles or DoFs
+  double wall_seconds = 0.0;
+  double error = 0.0; ///< max over the compared quantities of the max error along the path
+};
+
+/// Writes points as CSV (series,parameter,value,n,wall_s,error) for plot_work_precision.py.
+void write_work_precision_csv(const std::vector<WorkPoint>& points, const std::string& path);
+/// Reads such a CSV back (throws std::runtime_error if unreadable).
+std::vector<WorkPoint> read_work_precision_csv(const std::string& path);
+
+/// What a refinement / work-precision study of one case varies.
+struct StudyOptions {
+  int dpd_levels = 4;                 ///< DPD levels, each about 4x the particles
+  int fe_levels = 3;                  ///< FE refinement levels (0, 1, ...)
+  std::vector<int> fe_degrees{2};     ///< FE degrees studied (work precision: {1, 2})
+  std::vector<double> dpd_tolerances; ///< DPD force tolerances (work precision), at level 0
+  bool dpd = true, fe = true;         ///< which studies
+};
+
+/// The case variants a study runs, the reference runs it compares against, and how to read the
+/// results back. Build with plan_study(), run every variant (e.g. with run_cases() together with
+/// other work, so that both cores are busy), then call assemble_study().
+struct StudyPlan {
+  Case base;
+  StudyOptions options;
+  /// Variants in run order; each runs the models in its `models` (one of dpd, fe) plus the
+  /// references (membrane, thickwall, cauchy_born) that the comparisons need.
+  std::vector<Case> variants;
+  /// Which variant is which: "dpd_level", "dpd_tol", "fe_q<degree>_level", with its value.
+  struct Entry {
+    std::string kind;
+    int degree = 0;
+    double value = 0.0;
+    int level = 0;
+    double h = 0.0;
+  };
+  std::vector<Entry> entries; ///< one per variant
+};
+
+/// The level offset of a DPD study: the coarsest level has l0 · 2^shift (shift >= 0) so that it
+/// has a few hundred particles; levels at and above `shift` use the case's l0 with refinement
+/// level − shift.
+int dpd_coarsening_shift(const Case& c);
+
+/// The variants of the DPD and FE refinement studies (and the work-precision series) of a case.
+/// DPD levels compare against the DPD's continuum limit (Cauchy-Born membrane for wlc_pow, GOH
+/// membrane for neo_hookean); FE levels against the thick wall (tubes) or the GOH membrane
+/// (sheets, whose homogeneous deformation the membrane solves exactly).
+StudyPlan plan_study(const Case& c, const StudyOptions& options);
+
+/// Results of a study: the DPD and FE convergence studies (per degree) and the work-precision
+/// points.
+struct StudyResult {
+  std::vector<ConvergenceStudy> studies; ///< "dpd", "fe_q2", ...
+  std::vector<std::string> study_keys;   ///< "dpd", "fe_q1", "fe_q2" (file name parts)
+  std::vector<WorkPoint> work_precision;
+  std::vector<std::string> failures; ///< variants that failed (message), left out of the fits
+};
+
+/// Builds the studies from the runs of plan.variants (same order).
+StudyResult assemble_study(const StudyPlan& plan, const std::vector<CaseRun>& runs);
+
+/// Writes DIR/convergence_<case>_<key>.csv for each study and DIR/work_precision_<case>.csv.
+/// Returns the paths written.
+std::vector<std::string> write_study(const std::string& dir, const Case& c, const StudyResult& r);
 
 } // namespace mesowall::compare

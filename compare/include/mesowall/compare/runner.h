@@ -30,6 +30,9 @@ struct ModelResult {
   int n_quadrature_points = 0; ///< thick wall
   int n_steps = 0;             ///< reported load steps
   std::vector<int> iterations; ///< per reported step: solver / Newton iterations (if known)
+  /// run_cases(): the result is that of this (earlier) case, whose inputs were equal; the
+  /// wall time is that run's (summary.json reports 0 for this case).
+  std::string reused_from;
   bool ok() const { return status == "ok"; }
 };
 
@@ -44,8 +47,9 @@ struct CaseRun {
   Case c;
   std::vector<ModelResult> runs;
   std::vector<PairComparison> pairs; ///< every pair of successful runs (a after b in the list)
-  double wall_seconds = 0.0;
-  std::string output_dir; ///< DIR/<case> (empty if nothing was written)
+  double wall_seconds = 0.0;         ///< sum of the model runs' wall times (the case's cost)
+  double elapsed_seconds = 0.0; ///< first model start to outputs written (concurrent runs overlap)
+  std::string output_dir;       ///< DIR/<case> (empty if nothing was written)
   /// The run of one model; nullptr if it was not run.
   const ModelResult* find(Model m) const;
 };
@@ -56,8 +60,15 @@ struct RunOptions {
   std::vector<Model> models;       ///< empty: the case's models
   bool write = true;               ///< write CSVs and summary.json
   bool quick = false;              ///< verify --quick: cheapest settings of each model
-  /// Progress lines ("case model status time"); null: silent.
+  /// Progress lines ("case model status time"); null: silent. run_cases() calls it from its
+  /// worker threads, one call at a time.
   std::function<void(const std::string&)> progress;
+  /// run_cases(): threads running models at once (the calling thread is one of them; the FE runs
+  /// only there, because deal.II/MPI are not used from other threads). <= 0: 2.
+  int n_threads = 2;
+  /// run_cases(): only the first n_written cases are written (the rest, e.g. the variants of a
+  /// convergence study, are returned only). Negative: all.
+  long n_written = -1;
 };
 
 /// Runs one model of a case (never throws for a model failure: status "failed").
@@ -73,6 +84,21 @@ Table to_output_contract(const Case& c, Model m, Table raw);
 /// out_dir/<case>/<model>.csv and summary.json atomically (the case folder is assembled under
 /// a temporary name and renamed into place). Throws std::runtime_error only for I/O failures.
 CaseRun run_case(const Case& c, const RunOptions& options = {});
+
+/// Runs several cases with options.n_threads threads: every (case, model) is a task; tasks are
+/// started longest-expected first (DPD, FE, Cauchy-Born, thick wall, membrane); the FE tasks run on
+/// the calling thread (deal.II/MPI), the others on any thread. A continuum model (membrane, thick
+/// wall, FE, Cauchy-Born) whose inputs equal those of an earlier case (e.g. the neo_hookean and
+/// wlc_pow variants of a tube share every continuum reference; a study variant equal to the
+/// case itself) is run once and its result reused (ModelResult::reused_from). Each case is compared
+/// and written (as run_case() does) as soon as its last model finishes; `on_case` (if set) is then
+/// called with it, serialised with the progress lines. Returns the runs in the order of `cases`.
+std::vector<CaseRun> run_cases(const std::vector<Case>& cases, const RunOptions& options,
+                               const std::function<void(const CaseRun&)>& on_case = nullptr);
+
+/// A key that is equal for two cases exactly when model m gets the same inputs in both (so its
+/// result can be reused). Every model is deterministic, the DPD included.
+std::string model_input_key(const Case& c, Model m);
 
 /// The summary.json text of a run (SPEC §6: per model wall time, particle or DoF count, steps or
 /// Newton iterations; per pair max absolute and relative difference of each quantity).
