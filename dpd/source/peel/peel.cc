@@ -21,6 +21,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <thread>
+#include <time.h>
 
 namespace mesowall::dpd {
 
@@ -257,8 +258,17 @@ void write_positions(const std::string& path, const Particles& p) {
 
 } // namespace
 
+namespace {
+double thread_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+} // namespace
+
 PeelRun run_peel_seed(const PeelConfig& c, std::uint64_t seed, const PeelRunOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
+  const double cpu0 = thread_cpu_seconds();
   PeelScene ps = build_peel_scene(c, seed);
   Particles& p = ps.scene.particles;
   PeelRun run;
@@ -433,6 +443,7 @@ PeelRun run_peel_seed(const PeelConfig& c, std::uint64_t seed, const PeelRunOpti
   run.fully_released = bonds.n_broken() == bonds.n_bonds();
   run.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  run.cpu_seconds = thread_cpu_seconds() - cpu0;
   if (!options.output_dir.empty())
     run.table.write_csv(options.output_dir + "/peel_seed" + std::to_string(seed) + ".csv");
   return run;

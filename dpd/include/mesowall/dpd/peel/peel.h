@@ -73,6 +73,7 @@ struct PeelRun {
   double wave_speed_estimate = 0.0;  ///< c_t of the arms at the energy-balance tension (mm/s)
   double max_kinetic_fraction = 0.0; ///< max over output rows of K / drive work (after 10% travel)
   double wall_seconds = 0.0;
+  double cpu_seconds = 0.0;          ///< CPU time of the thread that ran the seed
   long n_particles = 0;
   bool fully_released = false;
   std::vector<std::string> snapshot_files; ///< positions CSVs written (x,y,z,layer,kind)
