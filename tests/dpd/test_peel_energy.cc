@@ -23,9 +23,10 @@ TEST(PeelEnergyAudit, DriveWorkEqualsStoredBrokenDissipatedAndKineticWithin2Perc
   ASSERT_GT(a.drive_work, 0.0);
   const double rhs = (a.potential - a.potential0) + a.broken + a.dissipated + a.drag_dissipated +
                      (a.kinetic - a.kinetic0);
-  std::printf("audit: W %.4e, U %.3e, broken %.3e, DPD %.3e, drag %.3e, K %.3e, residual %.2e (%.4f%%)\n",
-              a.drive_work, a.potential - a.potential0, a.broken, a.dissipated, a.drag_dissipated,
-              a.kinetic - a.kinetic0, a.residual(), 100 * a.residual() / a.drive_work);
+  std::printf(
+      "audit: W %.4e, U %.3e, broken %.3e, DPD %.3e, drag %.3e, K %.3e, residual %.2e (%.4f%%)\n",
+      a.drive_work, a.potential - a.potential0, a.broken, a.dissipated, a.drag_dissipated,
+      a.kinetic - a.kinetic0, a.residual(), 100 * a.residual() / a.drive_work);
   EXPECT_NEAR(rhs, a.drive_work, 0.02 * a.drive_work);
   EXPECT_GE(a.dissipated, 0.0);
   EXPECT_GE(a.drag_dissipated, 0.0);
@@ -72,6 +73,52 @@ TEST(PeelForce, WorkOfTheForceColumnMatchesTheAuditAndExceedsTheEnergyBalanceVal
   const double f_eb = t_peel_energy_balance_force(r.interface_toughness);
   std::printf("steady peel force %.4e mN/mm, energy-balance value G/2 %.4e mN/mm, ratio %.2f\n",
               f_ss, f_eb, f_ss / f_eb);
-  // dissipation is never negative: the force cannot fall below the energy-balance value
+  // dissipation is never negative: the force cannot fall below the energy-balance value (this
+  // drive is fast, v ~ 2 c_t: the excess is the arms' kinetic energy and its dissipation)
   EXPECT_GE(f_ss, 0.9 * f_eb);
+}
+
+namespace {
+/// A short strip whose quasi-static run is cheap: stiffer, longer-reaching bonds than table 4 (a
+/// faster arm wave speed c_t) and a light drag.
+PeelConfig quasi_static_strip(double ratio) {
+  auto c = peel_test::small_matrix_strip();
+  c.width = 0.6;
+  c.length = 1.2;
+  c.k_mm_mean = 0.04;
+  c.k_mm_sd = 0.004;
+  c.l_crit_mean = 0.05;
+  c.l_crit_sd = 0.0125;
+  c.quasi_static_ratio = ratio; // grip speed = ratio * c_t
+  c.drag_factor = 0.5;
+  c.grip_drag_factor = 0.5;
+  return c;
+}
+} // namespace
+
+// Energy balance of a T-peel with (nearly) inextensible arms: each grip travels as far as the
+// front advances, so 2 F b da = G b da, F = G/2, with G the broken-bond energy per area summed
+// as the bonds break. Reached when the grips move slowly against the arms' transverse wave speed
+// c_t = sqrt(T / rho_A); the excess falls as the drive slows down.
+TEST(PeelForce, QuasiStaticSteadyForceIsTheEnergyBalanceValueWithin10Percent) {
+  double previous_excess = 0.0;
+  for (double ratio : {0.04, 0.01}) {
+    const PeelRun r = run_peel_seed(quasi_static_strip(ratio), 7);
+    ASSERT_TRUE(r.fully_released);
+    const auto a = r.table.column("delamination_length_mm");
+    const double lo = a.front(), hi = a.back();
+    const double f_ss = mean_peel_force(r.table, lo + 0.2 * (hi - lo), lo + 0.8 * (hi - lo));
+    // G from the bonds as they broke (independent of the force column): energy / area
+    const double f_eb = t_peel_energy_balance_force(r.audit.broken / r.broken_area);
+    const double excess = f_ss / f_eb - 1.0;
+    std::printf("v = %.2f c_t: steady force %.4e, G/2 %.4e mN/mm, ratio %.3f (%ld steps, %.2f s "
+                "CPU)\n",
+                ratio, f_ss, f_eb, f_ss / f_eb, r.n_steps, r.cpu_seconds);
+    EXPECT_LT(std::abs(r.audit.residual()), 0.02 * r.audit.drive_work);
+    if (ratio == 0.01) {
+      EXPECT_NEAR(f_ss, f_eb, 0.10 * f_eb);
+      EXPECT_LT(excess, previous_excess); // converging to the energy balance as v -> 0
+    }
+    previous_excess = excess;
+  }
 }

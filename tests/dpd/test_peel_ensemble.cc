@@ -31,6 +31,24 @@ TEST(PeelEnsemble, DoublingMeanKmmRaisesThePeelForce) {
   EXPECT_NEAR(doubled.runs[0].interface_toughness / base.runs[0].interface_toughness, 2.0, 0.1);
 }
 
+// Paper figure 7: the 30 deg peel force exceeds the 60 deg one (fibres closer to the pulling
+// direction y stiffen the arms). Measured at the cases' default drive (grip travel l_crit / 50 per
+// step), a fast, inertia-dominated peel; in the quasi-static limit both tend to G/2, which does
+// not depend on the fibre angle (see docs/peel.md).
+TEST(PeelEnsemble, ThirtyDegreeFibresPeelHarderThanSixtyDegreeFibres) {
+  double f[2];
+  const double angles[2] = {30.0, 60.0};
+  for (int k = 0; k < 2; ++k) {
+    auto c = peel_test::small_fibre_strip(angles[k]);
+    c.seeds = {1, 2, 3};
+    c.n_threads = 2;
+    f[k] = ensemble_force(run_peel(c));
+  }
+  std::printf("ensemble peel force: 30 deg %.4e, 60 deg %.4e mN/mm (%.3fx)\n", f[0], f[1],
+              f[0] / f[1]);
+  EXPECT_GT(f[0], f[1]);
+}
+
 TEST(PeelEnsemble, ParallelSeedsGiveTheSequentialResults) {
   auto c = peel_test::small_matrix_strip();
   c.seeds = {11, 12};

@@ -26,9 +26,8 @@
 namespace mesowall::dpd {
 
 std::vector<double> draw_positive_normal(std::size_t n, double mean, double sd,
-                                         PeelConfig::Truncation truncation,
-                                         double clamp_fraction, std::uint64_t seed,
-                                         std::uint64_t stream) {
+                                         PeelConfig::Truncation truncation, double clamp_fraction,
+                                         std::uint64_t seed, std::uint64_t stream) {
   if (!(mean > 0.0) || !(sd >= 0.0))
     throw std::invalid_argument("draw_positive_normal: need mean > 0 and sd >= 0 (mean " +
                                 std::to_string(mean) + ", sd " + std::to_string(sd) + ")");
@@ -89,7 +88,9 @@ PeelScene build_peel_scene(const PeelConfig& c, std::uint64_t seed) {
     if (one.kind[static_cast<std::size_t>(i)] != ParticleKind::matrix)
       throw std::runtime_error("build_peel_scene: make_sheet did not put matrix particles first");
   // combined order: layer 0 matrix, layer 1 matrix, layer 0 fibres, layer 1 fibres
-  auto map = [&](int layer, int i) { return i < nm ? i + layer * nm : 2 * nm + layer * nf + (i - nm); };
+  auto map = [&](int layer, int i) {
+    return i < nm ? i + layer * nm : 2 * nm + layer * nf + (i - nm);
+  };
   const int nt = static_cast<int>(one.topology.triangles.size());
   const double spacing = 0.5 * c.thickness; // mid-surfaces H/2 apart
 
@@ -189,8 +190,8 @@ PeelScene build_peel_scene(const PeelConfig& c, std::uint64_t seed) {
   // bonds between matching matrix particles outside the pre-crack; draws indexed by particle
   const auto kdraw = draw_positive_normal(static_cast<std::size_t>(nm), c.k_mm_mean, c.k_mm_sd,
                                           c.truncation, c.clamp_fraction, seed, 1);
-  const auto ldraw = draw_positive_normal(static_cast<std::size_t>(nm), c.l_crit_mean,
-                                          c.l_crit_sd, c.truncation, c.clamp_fraction, seed, 2);
+  const auto ldraw = draw_positive_normal(static_cast<std::size_t>(nm), c.l_crit_mean, c.l_crit_sd,
+                                          c.truncation, c.clamp_fraction, seed, 2);
   std::vector<double> rest, kk, lc;
   for (int i = 0; i < nm; ++i) {
     const double y = one.X0(1, i) - ymin;
@@ -276,10 +277,9 @@ PeelRun run_peel_seed(const PeelConfig& c, std::uint64_t seed, const PeelRunOpti
   run.n_particles = p.size();
   run.n_bonds = static_cast<long>(ps.bonds->n_bonds());
 
-  const double mass = c.particle_mass > 0.0
-                          ? c.particle_mass
-                          : c.density * 0.5 * c.thickness * ps.width * ps.length /
-                                ps.n_particles_per_layer;
+  const double mass = c.particle_mass > 0.0 ? c.particle_mass
+                                            : c.density * 0.5 * c.thickness * ps.width * ps.length /
+                                                  ps.n_particles_per_layer;
   p.mass.setConstant(mass);
   run.particle_mass = mass;
 
@@ -287,7 +287,8 @@ PeelRun run_peel_seed(const PeelConfig& c, std::uint64_t seed, const PeelRunOpti
   double kbound = 0.0;
   for (const auto& term : ps.scene.terms)
     kbound += term->stiffness_bound(p.x);
-  const double dt0 = c.time_step > 0.0 ? c.time_step : c.time_step_safety * 2.0 * std::sqrt(mass / kbound);
+  const double dt0 =
+      c.time_step > 0.0 ? c.time_step : c.time_step_safety * 2.0 * std::sqrt(mass / kbound);
   DpdPairForces pairs(all_pairs(ps), 0.0, 0.0, seed, c.n_pair_threads);
   double gamma = c.dissipation_gamma;
   if (gamma < 0.0) {
@@ -301,7 +302,8 @@ PeelRun run_peel_seed(const PeelConfig& c, std::uint64_t seed, const PeelRunOpti
   double mean_area = 0.0;
   for (double a : ps.bond_area)
     mean_area += a / std::max<std::size_t>(1, ps.bond_area.size());
-  const double g_est = mean_area > 0.0 ? 0.5 * c.k_mm_mean * c.l_crit_mean * c.l_crit_mean / mean_area : 0.0;
+  const double g_est =
+      mean_area > 0.0 ? 0.5 * c.k_mm_mean * c.l_crit_mean * c.l_crit_mean / mean_area : 0.0;
   const double rho_a = mass * ps.n_particles_per_layer / (ps.width * ps.length);
   const double c_t = std::sqrt(0.5 * g_est / rho_a);
   run.wave_speed_estimate = c_t;
@@ -356,13 +358,22 @@ PeelRun run_peel_seed(const PeelConfig& c, std::uint64_t seed, const PeelRunOpti
   };
   vv.initialize();
 
-  const double full_travel_estimate = std::max(ps.length - ps.precrack_length, c.l0) + c.release_travel;
+  const double full_travel_estimate =
+      std::max(ps.length - ps.precrack_length, c.l0) + c.release_travel;
   const double end_travel = c.end_displacement > 0.0 ? c.end_displacement : full_travel_estimate;
   const int n_rows = std::max(2, c.n_output_rows);
   const double row_travel = end_travel / n_rows;
-  run.table.columns = {"delamination_length_mm", "peel_force_per_width_mN_per_mm", "broken_bonds",
-                       "grip_displacement_mm", "time_s", "drive_work_mJ", "elastic_energy_mJ",
-                       "broken_energy_mJ", "dissipated_mJ", "kinetic_mJ", "audit_residual_mJ"};
+  run.table.columns = {"delamination_length_mm",
+                       "peel_force_per_width_mN_per_mm",
+                       "broken_bonds",
+                       "grip_displacement_mm",
+                       "time_s",
+                       "drive_work_mJ",
+                       "elastic_energy_mJ",
+                       "broken_energy_mJ",
+                       "dissipated_mJ",
+                       "kinetic_mJ",
+                       "audit_residual_mJ"};
   auto force_per_width = [&] {
     return 0.5 * (vv.drive_force(1).z() - vv.drive_force(0).z()) / ps.width;
   };
@@ -373,7 +384,8 @@ PeelRun run_peel_seed(const PeelConfig& c, std::uint64_t seed, const PeelRunOpti
                        static_cast<double>(bonds.n_broken()), travel, vv.time(), a.drive_work,
                        a.potential, a.broken, a.dissipated, a.kinetic - a.kinetic0, a.residual()});
     if (travel > 0.1 * end_travel && a.drive_work > 0.0)
-      run.max_kinetic_fraction = std::max(run.max_kinetic_fraction, (a.kinetic - a.kinetic0) / a.drive_work);
+      run.max_kinetic_fraction =
+          std::max(run.max_kinetic_fraction, (a.kinetic - a.kinetic0) / a.drive_work);
   };
   add_row(force_per_width());
 
@@ -414,8 +426,9 @@ PeelRun run_peel_seed(const PeelConfig& c, std::uint64_t seed, const PeelRunOpti
       const double travel = v * vv.time();
       if (release_at < 0.0 && bonds.n_broken() == bonds.n_bonds())
         release_at = travel;
-      bool done = c.end_displacement > 0.0 ? travel >= c.end_displacement
-                                           : (release_at >= 0.0 && travel >= release_at + c.release_travel);
+      bool done = c.end_displacement > 0.0
+                      ? travel >= c.end_displacement
+                      : (release_at >= 0.0 && travel >= release_at + c.release_travel);
       if (travel >= next_row || done) {
         add_row(fsum / std::max<long>(1, fcount));
         fsum = 0.0;
@@ -441,8 +454,7 @@ PeelRun run_peel_seed(const PeelConfig& c, std::uint64_t seed, const PeelRunOpti
   run.time_step = vv.time_step();
   run.max_step_ratio = vv.max_step_ratio();
   run.fully_released = bonds.n_broken() == bonds.n_bonds();
-  run.wall_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  run.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   run.cpu_seconds = thread_cpu_seconds() - cpu0;
   if (!options.output_dir.empty())
     run.table.write_csv(options.output_dir + "/peel_seed" + std::to_string(seed) + ".csv");

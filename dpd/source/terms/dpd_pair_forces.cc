@@ -26,7 +26,9 @@ std::uint64_t hash(std::uint64_t a, std::uint64_t b, std::uint64_t c, std::uint6
   return h;
 }
 
-double uniform(std::uint64_t h) { return (static_cast<double>(h >> 11) + 0.5) * 0x1.0p-53; }
+double uniform(std::uint64_t h) {
+  return (static_cast<double>(h >> 11) + 0.5) * 0x1.0p-53;
+}
 
 double normal(std::uint64_t a, std::uint64_t b, std::uint64_t c, std::uint64_t seed) {
   const std::uint64_t h1 = hash(a, b, c, seed);
@@ -37,8 +39,8 @@ double normal(std::uint64_t a, std::uint64_t b, std::uint64_t c, std::uint64_t s
 
 } // namespace counter_rng
 
-DpdPairForces::DpdPairForces(std::vector<Bond> pairs, double gamma, double kBT,
-                             std::uint64_t seed, int n_threads)
+DpdPairForces::DpdPairForces(std::vector<Bond> pairs, double gamma, double kBT, std::uint64_t seed,
+                             int n_threads)
     : pairs_(std::move(pairs))
     , gamma_(gamma)
     , kBT_(kBT)
@@ -49,7 +51,9 @@ DpdPairForces::DpdPairForces(std::vector<Bond> pairs, double gamma, double kBT,
     throw std::invalid_argument("DpdPairForces: gamma and kBT must be >= 0");
 }
 
-void DpdPairForces::set_pairs(std::vector<Bond> pairs) { pairs_ = std::move(pairs); }
+void DpdPairForces::set_pairs(std::vector<Bond> pairs) {
+  pairs_ = std::move(pairs);
+}
 
 void DpdPairForces::compute(const Positions& x, const Positions& v, long step, double dt,
                             Positions& f_dissipative, Positions& f_random) const {
@@ -88,7 +92,8 @@ void DpdPairForces::compute(const Positions& x, const Positions& v, long step, d
     }
   };
 
-  const int nt = static_cast<int>(std::min<std::size_t>(n_threads_, std::max<std::size_t>(1, np / 256)));
+  const int nt =
+      static_cast<int>(std::min<std::size_t>(n_threads_, std::max<std::size_t>(1, np / 256)));
   if (nt <= 1) {
     chunk(0, np);
   } else {

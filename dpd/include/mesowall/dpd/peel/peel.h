@@ -20,25 +20,24 @@ namespace mesowall::dpd {
 /// (b, stream, seed)). Draws <= 0: Truncation::resample redraws (a normal truncated at zero),
 /// Truncation::clamp replaces them by clamp_fraction * mean. sd = 0 gives the mean.
 std::vector<double> draw_positive_normal(std::size_t n, double mean, double sd,
-                                         PeelConfig::Truncation truncation,
-                                         double clamp_fraction, std::uint64_t seed,
-                                         std::uint64_t stream);
+                                         PeelConfig::Truncation truncation, double clamp_fraction,
+                                         std::uint64_t seed, std::uint64_t stream);
 
 /// The peel scene: both layers in one Scene (layer 0 matrix, layer 1 matrix, layer 0 fibres,
 /// layer 1 fibres), the terms of each layer plus the LayerBonds term, and the grips.
 struct PeelScene {
   Scene scene;
-  LayerBonds* bonds = nullptr;            ///< owned by scene.terms
-  std::array<std::vector<int>, 2> grip;   ///< y_min edge particles of layer 0 and layer 1
-  std::vector<double> bond_area;          ///< reference interface area of each bond (mm^2)
-  std::vector<double> bond_y;             ///< reference y of each bond (mm)
-  double precrack_area = 0.0;             ///< interface area without bonds (mm^2)
-  double precrack_length = 0.0;           ///< actual (row-snapped) unbonded length (mm)
-  double width = 0.0;                     ///< actual width (mm)
-  double length = 0.0;                    ///< actual length (mm)
+  LayerBonds* bonds = nullptr;          ///< owned by scene.terms
+  std::array<std::vector<int>, 2> grip; ///< y_min edge particles of layer 0 and layer 1
+  std::vector<double> bond_area;        ///< reference interface area of each bond (mm^2)
+  std::vector<double> bond_y;           ///< reference y of each bond (mm)
+  double precrack_area = 0.0;           ///< interface area without bonds (mm^2)
+  double precrack_length = 0.0;         ///< actual (row-snapped) unbonded length (mm)
+  double width = 0.0;                   ///< actual width (mm)
+  double length = 0.0;                  ///< actual length (mm)
   int n_matrix_per_layer = 0;
   int n_particles_per_layer = 0;
-  std::vector<Bond> base_pairs;           ///< DPD pairs of the layers (matrix edges, fibre bonds)
+  std::vector<Bond> base_pairs; ///< DPD pairs of the layers (matrix edges, fibre bonds)
 };
 
 /// Builds the peel scene of a config for one seed (bond stiffness and l_crit draws).
@@ -46,13 +45,13 @@ PeelScene build_peel_scene(const PeelConfig& config, std::uint64_t seed);
 
 /// Options of a run that are not physics.
 struct PeelRunOptions {
-  std::string output_dir;   ///< if set: <dir>/peel_seed<seed>.csv (and snapshots, see below)
+  std::string output_dir; ///< if set: <dir>/peel_seed<seed>.csv (and snapshots, see below)
   /// Snapshots (config.n_snapshots > 0): positions CSVs <dir>/peel_seed<s>_snapshot<NNN>.csv and a
   /// VTU series <dir>/seed<s>/particles_NNNN.vtu, bonds_NNNN.vtp, *.pvd; dir = snapshot_dir, or
   /// output_dir if empty (nothing if both are empty).
   std::string snapshot_dir;
   std::uint64_t snapshot_seed = 0; ///< only this seed writes snapshots; 0: every seed
-  bool verbose = false;     ///< progress lines on stderr
+  bool verbose = false;            ///< progress lines on stderr
 };
 
 /// One peel run (one seed).
@@ -67,13 +66,13 @@ struct PeelRun {
   double broken_area = 0.0;         ///< mm^2
   long n_bonds = 0, n_broken = 0, n_steps = 0;
   int max_broken_in_one_step = 0;
-  double time_step = 0.0;           ///< s (last)
-  double max_step_ratio = 0.0;      ///< largest dt / stable limit seen
+  double time_step = 0.0;      ///< s (last)
+  double max_step_ratio = 0.0; ///< largest dt / stable limit seen
   double particle_mass = 0.0, gamma = 0.0, pull_velocity = 0.0, drag = 0.0;
   double wave_speed_estimate = 0.0;  ///< c_t of the arms at the energy-balance tension (mm/s)
   double max_kinetic_fraction = 0.0; ///< max over output rows of K / drive work (after 10% travel)
   double wall_seconds = 0.0;
-  double cpu_seconds = 0.0;          ///< CPU time of the thread that ran the seed
+  double cpu_seconds = 0.0; ///< CPU time of the thread that ran the seed
   long n_particles = 0;
   bool fully_released = false;
   std::vector<std::string> snapshot_files; ///< positions CSVs written (x,y,z,layer,kind)
@@ -82,7 +81,7 @@ struct PeelRun {
 /// An ensemble: one run per seed, and the mean over seeds at equal grip displacement.
 struct PeelResult {
   std::vector<PeelRun> runs;
-  Table mean;            ///< same columns as the runs, rows up to the shortest run
+  Table mean; ///< same columns as the runs, rows up to the shortest run
   double wall_seconds = 0.0;
 };
 
