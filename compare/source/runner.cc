@@ -38,6 +38,12 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+/// Where the DPD run of a case stages its VTK series (particles_NNNN.vtu, bonds_NNNN.vtp, *.pvd)
+/// until write_case_outputs() moves it to <out>/<case>/vtk.
+fs::path dpd_vtk_staging(const std::string& out_dir, const std::string& name) {
+  return fs::path(out_dir) / ("." + name + ".vtk-" + std::to_string(::getpid()));
+}
+
 /// Loads in the SPEC unit (kPa or mN) of the reported steps.
 std::vector<double> case_loads(const Case& c) {
   return c.loads();
@@ -110,11 +116,12 @@ ModelResult run_cauchy_born(const Case& c) {
   return r;
 }
 
-ModelResult run_dpd(const Case& c) {
+ModelResult run_dpd(const Case& c, const std::string& vtk_directory = {}) {
   ModelResult r;
   r.model = Model::dpd;
   dpd::RunOptions o;
   o.throw_on_failure = false;
+  o.vtk_directory = vtk_directory; // empty: no VTK output
   const dpd::DpdRun run = dpd::run_quasi_static(c.to_scene_config(), o);
   r.n_particles = run.n_particles;
   const int np = c.n_preload_steps();
@@ -276,7 +283,7 @@ Table to_output_contract(const Case& c, Model m, Table raw) {
   return raw;
 }
 
-ModelResult run_model(const Case& c, Model m, const RunOptions&) {
+ModelResult run_model(const Case& c, Model m, const RunOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   ModelResult r;
   r.model = m;
@@ -292,7 +299,7 @@ ModelResult run_model(const Case& c, Model m, const RunOptions&) {
       r = run_cauchy_born(c);
       break;
     case Model::dpd:
-      r = run_dpd(c);
+      r = run_dpd(c, options.write ? dpd_vtk_staging(options.out_dir, c.name).string() : "");
       break;
     case Model::fe:
       r = run_fe(c);
@@ -359,8 +366,12 @@ void finish_case(CaseRun& out, const RunOptions& options, bool write) {
   for (const auto& r : out.runs)
     if (r.reused_from.empty())
       out.wall_seconds += r.wall_seconds;
-  if (options.write && write)
+  if (options.write && write) {
     out.output_dir = write_case_outputs(out, options.out_dir);
+  } else if (options.write) { // a case that is not written: drop its staged DPD VTK series
+    std::error_code ec;
+    fs::remove_all(dpd_vtk_staging(options.out_dir, out.c.name), ec);
+  }
 }
 
 } // namespace
@@ -701,6 +712,13 @@ std::string write_case_outputs(const CaseRun& run, const std::string& out_dir) {
     if (!r.table.rows.empty())
       r.table.write_csv((tmp / (to_string(r.model) + ".csv")).string());
   write_file_atomically((tmp / "summary.json").string(), summary_json(run));
+  // The DPD run's VTK series (staged by run_model), if any, goes to <case>/vtk.
+  if (const fs::path vtk = dpd_vtk_staging(out_dir, run.c.name); fs::exists(vtk)) {
+    fs::rename(vtk, tmp / "vtk", ec);
+    if (ec)
+      throw std::runtime_error("cannot move " + vtk.string() + " to " + (tmp / "vtk").string() +
+                               ": " + ec.message());
+  }
   // Replace the previous results of this case in one step (as far as the file system allows).
   const fs::path old =
       fs::path(out_dir) / ("." + run.c.name + ".old-" + std::to_string(::getpid()));
