@@ -5,9 +5,9 @@
 #include "mesowall/continuum/fe/fe_problem.h"
 #include "solid.h"
 
+#include <deal.II/base/data_out_base.h>
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/numbers.h>
-#include <deal.II/base/data_out_base.h>
 #include <deal.II/grid/grid_generator.h>
 #include <deal.II/grid/grid_in.h>
 #include <deal.II/grid/grid_tools.h>
@@ -61,8 +61,8 @@ detail::FibreField cartesian_fibres(const GohParameters& p) {
 /// Nodes (vertex or higher-order support points) of a solid: the dofs of the three components.
 struct Node {
   Point<3> X;
-  std::array<types::global_dof_index, 3> dof{{numbers::invalid_dof_index, numbers::invalid_dof_index,
-                                              numbers::invalid_dof_index}};
+  std::array<types::global_dof_index, 3> dof{
+      {numbers::invalid_dof_index, numbers::invalid_dof_index, numbers::invalid_dof_index}};
 };
 
 std::vector<Node> nodes_of(const Solid& solid) {
@@ -99,8 +99,10 @@ double mean_over(const Solid& solid, const std::vector<Node>& nodes, Select sele
   return sum / count;
 }
 
-/// Load stepping from `from` to `to` in n_substeps substeps with halving on failure.
-/// set_load(x) sets the loads of the solid for load parameter x.
+/// Load stepping from `from` to `to` in n_substeps substeps with halving on failure (at most
+/// max_step_cuts consecutive halvings; a successful step doubles the step again up to the
+/// nominal one). From the second step on, the initial guess is the secant extrapolation of the
+/// last two converged states. set_load(x) sets the loads of the solid for load parameter x.
 template <class SetLoad>
 void march(Solid& solid, SetLoad set_load, double from, double to, const FeSolverOptions& opt,
            const std::string& what, int& iterations, int& cuts) {
@@ -117,12 +119,17 @@ void march(Solid& solid, SetLoad set_load, double from, double to, const FeSolve
     iterations += it;
     return;
   }
+  solid.reset_path();
+  solid.mark_converged();
+  double last_step = 0.0;
   while ((h0 > 0 && x < to) || (h0 < 0 && x > to)) {
     double step = h;
     if ((h0 > 0 && x + step > to) || (h0 < 0 && x + step < to) ||
         std::abs(to - (x + step)) < 1e-12 * std::abs(h0))
       step = to - x;
     solid.save();
+    if (last_step != 0.0)
+      solid.predict(step / last_step);
     set_load(x + step);
     std::string reason;
     int it = 0;
@@ -130,6 +137,9 @@ void march(Solid& solid, SetLoad set_load, double from, double to, const FeSolve
     iterations += it;
     if (ok) {
       x += step;
+      last_step = step;
+      local_cuts = 0;
+      solid.mark_converged();
       if (std::abs(h) < std::abs(h0))
         h *= 2; // recover the nominal step after a successful cut step
       continue;
@@ -201,9 +211,8 @@ FeRun solve_tube(const FeTubeProblem& pb, MPI_Comm comm) {
 
   auto radius_at = [&](double Rref) {
     return mean_over(
-        solid, nodes, [&](const Node& n) {
-          return std::abs(std::hypot(n.X[0], n.X[1]) - Rref) < 1e-8 * pb.R;
-        },
+        solid, nodes,
+        [&](const Node& n) { return std::abs(std::hypot(n.X[0], n.X[1]) - Rref) < 1e-8 * pb.R; },
         [&](const Node& n) {
           return std::hypot(n.X[0] + solid.value(n.dof[0]), n.X[1] + solid.value(n.dof[1]));
         });
@@ -229,15 +238,43 @@ FeRun solve_tube(const FeTubeProblem& pb, MPI_Comm comm) {
     const double r_in = radius_at(R_in);
     return (f_applied + M_PI * r_in * r_in * solid.pressure) / 4.0; // quarter model
   };
+  // ∂T/∂u of that target: T = (f + π r_in² P)/4 with r_in the mean radius of the n inner nodes,
+  // ∂r_in/∂u_i = x_i / (n r_i) (x or y component of the current position over its radius).
+  if (pb.axial_mode == AxialMode::force)
+    solid.axial_target_gradient = [&](std::vector<std::pair<types::global_dof_index, double>>& dT) {
+      dT.clear();
+      auto inner = [&](const Node& n) {
+        return std::abs(std::hypot(n.X[0], n.X[1]) - R_in) < 1e-8 * pb.R;
+      };
+      double count = 0;
+      for (const auto& n : nodes)
+        count += inner(n) ? 1.0 : 0.0;
+      count = detail::mpi_sum(count, comm);
+      const double r_in = radius_at(R_in);
+      const double c = M_PI * 2.0 * r_in * solid.pressure / (4.0 * count);
+      for (const auto& n : nodes)
+        if (inner(n)) {
+          const double x = n.X[0] + solid.value(n.dof[0]), y = n.X[1] + solid.value(n.dof[1]);
+          const double r = std::hypot(x, y);
+          dT.emplace_back(n.dof[0], c * x / r);
+          dT.emplace_back(n.dof[1], c * y / r);
+        }
+    };
 
   FeRun run;
   fill_run_meta(run, solid, comm);
   const bool p_sweep = pb.sweep == TubeSweep::pressure;
   if (!p_sweep && pb.axial_mode != AxialMode::force)
     throw std::runtime_error("FE tube: an axial-force sweep needs axial_mode = force");
-  run.table.columns = {p_sweep ? "P_kPa" : "F_mN", "lambda_theta",     "lambda_z",
-                       "outer_diameter_mm",       "r_in_mm",          "axial_force_mN",
-                       "wall_axial_force_mN",     "thickness_mm",     "newton_iterations",
+  run.table.columns = {p_sweep ? "P_kPa" : "F_mN",
+                       "lambda_theta",
+                       "lambda_z",
+                       "outer_diameter_mm",
+                       "r_in_mm",
+                       "axial_force_mN",
+                       "wall_axial_force_mN",
+                       "thickness_mm",
+                       "newton_iterations",
                        "step_seconds"};
   std::vector<std::pair<double, std::string>> pvd;
   double previous = 0.0;
@@ -277,8 +314,8 @@ FeRun solve_tube(const FeTubeProblem& pb, MPI_Comm comm) {
     run.newton_iterations.push_back(it);
     run.step_seconds.push_back(dt);
     if (!pb.options.output_dir.empty()) {
-      pvd.emplace_back(load, solid.write_output(pb.options.output_dir, pb.options.output_name,
-                                                unsigned(k)));
+      pvd.emplace_back(
+          load, solid.write_output(pb.options.output_dir, pb.options.output_name, unsigned(k)));
       write_pvd(pb.options.output_dir, pb.options.output_name, pvd, comm);
     }
   }
@@ -316,8 +353,8 @@ FeRun solve_sheet(const FeSheetProblem& pb, MPI_Comm comm) {
   };
   FeRun run;
   fill_run_meta(run, solid, comm);
-  run.table.columns = {"F_mN", "lambda_x", "lambda_y", "thickness_mm", "newton_iterations",
-                       "step_seconds"};
+  run.table.columns = {"F_mN",         "lambda_x",          "lambda_y",
+                       "thickness_mm", "newton_iterations", "step_seconds"};
   std::vector<std::pair<double, std::string>> pvd;
   double previous = 0.0;
   for (std::size_t k = 0; k < pb.forces_mN.size(); ++k) {
@@ -364,6 +401,11 @@ FeRun solve_mesh(const FeMeshProblem& pb, MPI_Comm comm) {
   }
   detail::Tria tria(comm);
   tria.copy_triangulation(coarse);
+  const CylindricalManifold<3> cylinder(2);
+  if (pb.cylindrical_manifold) {
+    tria.set_all_manifold_ids(0);
+    tria.set_manifold(0, cylinder);
+  }
   if (pb.global_refinements > 0)
     tria.refine_global(unsigned(pb.global_refinements));
   detail::SolidBoundary bc;
@@ -414,9 +456,9 @@ FeRun solve_mesh(const FeMeshProblem& pb, MPI_Comm comm) {
     run.newton_iterations.push_back(it);
     run.step_seconds.push_back(dt);
     if (!pb.options.output_dir.empty()) {
-      pvd.emplace_back(pb.pressures_kPa[k], solid.write_output(pb.options.output_dir,
-                                                               pb.options.output_name,
-                                                               unsigned(k)));
+      pvd.emplace_back(
+          pb.pressures_kPa[k],
+          solid.write_output(pb.options.output_dir, pb.options.output_name, unsigned(k)));
       write_pvd(pb.options.output_dir, pb.options.output_name, pvd, comm);
     }
   }

@@ -29,11 +29,11 @@
 #include <Eigen/Dense>
 
 #include <atomic>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <limits>
-#include <cmath>
 #include <fstream>
+#include <limits>
 #include <mutex>
 #include <sstream>
 #include <stdexcept>
@@ -42,7 +42,9 @@ namespace mesowall::continuum::fe::detail {
 
 using namespace dealii;
 
-double mpi_sum(double x, MPI_Comm comm) { return Utilities::MPI::sum(x, comm); }
+double mpi_sum(double x, MPI_Comm comm) {
+  return Utilities::MPI::sum(x, comm);
+}
 
 namespace {
 
@@ -80,14 +82,14 @@ Eigen::Matrix<double, 6, 1> voigt(const Eigen::Matrix3d& A) {
 struct Scratch {
   Scratch(const Mapping<3>& mapping, const FiniteElement<3>& fe, const Quadrature<3>& q,
           const Quadrature<2>& qf)
-      : fe_values(mapping, fe, q, update_gradients | update_JxW_values | update_quadrature_points),
-        fe_face_values(mapping, fe, qf,
+      : fe_values(mapping, fe, q, update_gradients | update_JxW_values | update_quadrature_points)
+      , fe_face_values(mapping, fe, qf,
                        update_values | update_gradients | update_normal_vectors |
                            update_JxW_values) {}
   Scratch(const Scratch& s)
-      : fe_values(s.fe_values.get_mapping(), s.fe_values.get_fe(),
-                  s.fe_values.get_quadrature(), s.fe_values.get_update_flags()),
-        fe_face_values(s.fe_face_values.get_mapping(), s.fe_face_values.get_fe(),
+      : fe_values(s.fe_values.get_mapping(), s.fe_values.get_fe(), s.fe_values.get_quadrature(),
+                  s.fe_values.get_update_flags())
+      , fe_face_values(s.fe_face_values.get_mapping(), s.fe_face_values.get_fe(),
                        s.fe_face_values.get_quadrature(), s.fe_face_values.get_update_flags()) {}
   FEValues<3> fe_values;
   FEFaceValues<3> fe_face_values;
@@ -106,10 +108,17 @@ struct Copy {
 struct Solid::Impl {
   Impl(MPI_Comm comm, Tria& tria, const GohParameters& material, FibreField fibres,
        SolidBoundary boundary, const FeSolverOptions& options)
-      : comm(comm), tria(tria), fe(FE_Q<3>(options.degree), 3), mapping(options.degree),
-        dof_handler(tria), quadrature(options.degree + 1), face_quadrature(options.degree + 1),
-        material(iso_parameters(material)), fibres(std::move(fibres)),
-        boundary(std::move(boundary)), options(options) {
+      : comm(comm)
+      , tria(tria)
+      , fe(FE_Q<3>(options.degree), 3)
+      , mapping(options.degree)
+      , dof_handler(tria)
+      , quadrature(options.degree + 1)
+      , face_quadrature(options.degree + 1)
+      , material(iso_parameters(material))
+      , fibres(std::move(fibres))
+      , boundary(std::move(boundary))
+      , options(options) {
     K_bulk = material.bulk_modulus > 0 ? material.bulk_modulus
                                        : options.bulk_modulus_ratio * material.mu;
     n_proj = options.degree >= 2 ? 4 : 1;
@@ -139,17 +148,21 @@ struct Solid::Impl {
   IndexSet owned, relevant;
   AffineConstraints<double> constraints;
   TrilinosWrappers::SparseMatrix matrix;
-  Vec u, u_ghost, saved_u, rhs, b, bt, g, g_ghost, x1, x2;
+  Vec u, u_ghost, saved_u, rhs, b, bt, b_row, g, g_ghost, x1, x2;
   double gKg = 0, gR = 0, scale = 0, local_residual = 0;
   bool use_direct = true;
   /// Cell fields Ĵ, p̂ (by active cell index), saved copies, and the condensation operators of
   /// the last matrix assembly (to recover Δĵ, Δp̂ from Δu).
-  std::vector<Eigen::VectorXd> state_j, state_p, saved_j, saved_p, trial_j0, trial_p0, inc_j,
-      inc_p;
+  std::vector<Eigen::VectorXd> state_j, state_p, saved_j, saved_p, trial_j0, trial_p0, inc_j, inc_p;
   std::vector<Eigen::MatrixXd> cond_A, cond_B;
   std::vector<Eigen::VectorXd> cond_a, cond_b;
   /// Δĵ, Δp̂ of every locally owned cell from the global increment dx (ghosted).
   void cell_increments(const Vec& dx_ghost);
+  /// Converged states of the load path (secant predictor): newest and the one before.
+  Vec path_last, path_prev;
+  double path_last_delta = 0, path_prev_delta = 0;
+  int n_path = 0;
+  std::vector<Eigen::VectorXd> path_last_j, path_prev_j, path_last_p, path_prev_p;
 
   void setup();
   /// Assembles at u_ghost (+ matrix if asked); returns false if a cell state was invalid.
@@ -180,12 +193,10 @@ void Solid::Impl::setup() {
                                              constraints);
   if (boundary.axial_top >= 0) {
     const ComponentMask mz = fe.component_mask(FEValuesExtractors::Scalar(2));
-    VectorTools::interpolate_boundary_values(mapping, dof_handler,
-                                             types::boundary_id(boundary.axial_top), zero,
-                                             constraints, mz);
-    VectorTools::interpolate_boundary_values(mapping, dof_handler,
-                                             types::boundary_id(boundary.axial_bottom), zero,
-                                             constraints, mz);
+    VectorTools::interpolate_boundary_values(
+        mapping, dof_handler, types::boundary_id(boundary.axial_top), zero, constraints, mz);
+    VectorTools::interpolate_boundary_values(
+        mapping, dof_handler, types::boundary_id(boundary.axial_bottom), zero, constraints, mz);
   }
   constraints.close();
 
@@ -202,6 +213,9 @@ void Solid::Impl::setup() {
   g.reinit(owned, comm);
   x1.reinit(owned, comm);
   x2.reinit(owned, comm);
+  b_row.reinit(owned, comm);
+  path_last.reinit(owned, comm);
+  path_prev.reinit(owned, comm);
   u_ghost.reinit(owned, relevant, comm);
   g_ghost.reinit(owned, relevant, comm);
 
@@ -227,8 +241,7 @@ void Solid::Impl::setup() {
   else if (ls == "auto")
     use_direct = static_cast<long>(dof_handler.n_dofs()) <= options.max_direct_dofs;
   else
-    throw std::runtime_error("FE: unknown linear_solver '" + ls +
-                             "' (direct, iterative or auto)");
+    throw std::runtime_error("FE: unknown linear_solver '" + ls + "' (direct, iterative or auto)");
 }
 
 void Solid::Impl::local(const typename DoFHandler<3>::active_cell_iterator& cell, Scratch& s,
@@ -305,8 +318,8 @@ void Solid::Impl::local(const typename DoFHandler<3>::active_cell_iterator& cell
       vol += JxW[q];
     }
     const Eigen::VectorXd RJ = bU - M * phat; // ∫ φ (U'(J̃) − p̃)
-    c.local_residual = std::max(Rp.lpNorm<Eigen::Infinity>() / vol,
-                                RJ.lpNorm<Eigen::Infinity>() / (vol * K_bulk));
+    c.local_residual =
+        std::max(Rp.lpNorm<Eigen::Infinity>() / vol, RJ.lpNorm<Eigen::Infinity>() / (vol * K_bulk));
 
     // Pass 2: stresses, residual, tangent.
     Eigen::MatrixXd Bm(6, n), Gm = Eigen::MatrixXd::Zero(n_proj, n), Kc;
@@ -456,8 +469,9 @@ bool Solid::Impl::assemble(bool with_matrix, double pressure, double traction_sc
   double gKg_l = 0, gR_l = 0, scale2_l = 0, loc_l = 0;
   std::atomic<bool> bad{false};
   using CellFilter = FilteredIterator<typename DoFHandler<3>::active_cell_iterator>;
-  auto worker = [&](const typename DoFHandler<3>::active_cell_iterator& cell, Scratch& s,
-                    Copy& c) { local(cell, s, c, with_matrix, pressure, traction_scale, bad); };
+  auto worker = [&](const typename DoFHandler<3>::active_cell_iterator& cell, Scratch& s, Copy& c) {
+    local(cell, s, c, with_matrix, pressure, traction_scale, bad);
+  };
   auto copier = [&](const Copy& c) {
     if (!c.active || bad.load())
       return;
@@ -522,8 +536,8 @@ void Solid::Impl::solve_linear(Vec& x, const Vec& r) {
 Solid::Solid(MPI_Comm comm, Tria& tria, const GohParameters& material, FibreField fibres,
              SolidBoundary boundary, const FeSolverOptions& options, double force_floor)
     : impl_(std::make_unique<Impl>(comm, tria, material, std::move(fibres), std::move(boundary),
-                                   options)),
-      comm_(comm) {
+                                   options))
+    , comm_(comm) {
   impl_->force_floor = force_floor;
   impl_->setup();
   Impl& m = *impl_;
@@ -586,10 +600,50 @@ void Solid::restore() {
   delta_ = saved_delta_;
 }
 
-double Solid::value(types::global_dof_index dof) const { return impl_->u[dof]; }
+void Solid::reset_path() {
+  impl_->n_path = 0;
+}
 
-long Solid::n_dofs() const { return static_cast<long>(impl_->dof_handler.n_dofs()); }
-long Solid::n_cells() const { return static_cast<long>(impl_->tria.n_global_active_cells()); }
+void Solid::mark_converged() {
+  Impl& m = *impl_;
+  m.path_prev = m.path_last;
+  m.path_prev_delta = m.path_last_delta;
+  m.path_last = m.u;
+  m.path_last_delta = delta_;
+  m.path_prev_j.swap(m.path_last_j);
+  m.path_prev_p.swap(m.path_last_p);
+  m.path_last_j = m.state_j;
+  m.path_last_p = m.state_p;
+  ++m.n_path;
+}
+
+bool Solid::predict(double factor) {
+  Impl& m = *impl_;
+  if (m.n_path < 2 || !(std::abs(factor) > 0))
+    return false;
+  // Displacement and cell fields Ĵ, p̂ alike (a predicted u with the old Ĵ would carry a
+  // constraint residual ∝ K).
+  for (std::size_t c = 0; c < m.state_j.size(); ++c) {
+    m.state_j[c] += factor * (m.path_last_j[c] - m.path_prev_j[c]);
+    m.state_p[c] += factor * (m.path_last_p[c] - m.path_prev_p[c]);
+  }
+  m.u.add(factor, m.path_last);
+  m.u.add(-factor, m.path_prev);
+  m.u_ghost = m.u;
+  delta_ += factor * (m.path_last_delta - m.path_prev_delta);
+  return true;
+}
+
+double Solid::value(types::global_dof_index dof) const {
+  return impl_->u[dof];
+}
+
+long Solid::n_dofs() const {
+  return static_cast<long>(impl_->dof_handler.n_dofs());
+}
+long Solid::n_cells() const {
+  return static_cast<long>(impl_->tria.n_global_active_cells());
+}
 std::string Solid::linear_solver_name() const {
   return impl_->use_direct ? "direct (Amesos_Mumps)" : "GMRES + AMG (ML)";
 }
@@ -617,8 +671,8 @@ bool Solid::newton(int& iterations, std::string& reason) {
       norm = residual_norm(m.assemble(true, pressure, traction_scale));
     const double tol = m.options.residual_tolerance * m.scale + m.force_floor;
     if (verbose && Utilities::MPI::this_mpi_process(comm_) == 0)
-      std::printf("    newton %2d  |R| = %.3e  (tol %.1e)  |du| = %.2e  delta = %.6g\n",
-                  iterations, norm, tol, du_inf, delta_);
+      std::printf("    newton %2d  |R| = %.3e  (tol %.1e)  |du| = %.2e  delta = %.6g\n", iterations,
+                  norm, tol, du_inf, delta_);
     if (!std::isfinite(norm)) {
       reason = "invalid state (det F <= 0, projected J <= 0 or fibre overflow)";
       return false;
@@ -631,8 +685,8 @@ bool Solid::newton(int& iterations, std::string& reason) {
         (du_inf <= 1e-11 * m.length_scale && norm <= 1e-6 * m.scale && m.local_residual <= 1e-8))
       return true;
     if (iterations >= m.options.max_newton_iterations) {
-      reason = "no convergence in " + std::to_string(iterations) + " Newton iterations (|R| = " +
-               std::to_string(norm) + ")";
+      reason = "no convergence in " + std::to_string(iterations) +
+               " Newton iterations (|R| = " + std::to_string(norm) + ")";
       return false;
     }
     ++iterations;
@@ -658,7 +712,22 @@ bool Solid::newton(int& iterations, std::string& reason) {
       m.solve_linear(m.x1, m.rhs);
       if (has_axial) {
         m.solve_linear(m.x2, m.b);
-        const double a1 = m.bt * m.x1, a2 = m.bt * m.x2;
+        // Row of the axial equation g·R(u) − T(u) = 0: (Kᵀg − ∂T/∂u)·Δu + gᵀKg ΔΔ = −r_Δ.
+        // T depends on u when it contains π r_in² P (closed vessel): without ∂T/∂u Newton
+        // only converges linearly.
+        const Vec* row = &m.bt;
+        if (axial_target_gradient) {
+          std::vector<std::pair<types::global_dof_index, double>> dT;
+          axial_target_gradient(dT);
+          m.b_row = 0;
+          for (const auto& [dof, v] : dT)
+            if (m.owned.is_element(dof) && !m.constraints.is_constrained(dof))
+              m.b_row[dof] += v;
+          m.b_row.compress(VectorOperation::add);
+          m.b_row.sadd(-1.0, 1.0, m.bt);
+          row = &m.b_row;
+        }
+        const double a1 = *row * m.x1, a2 = *row * m.x2;
         d_delta = (-r_delta - a1) / (m.gKg - a2);
         m.x1.add(-d_delta, m.x2);
       }
@@ -704,8 +773,8 @@ bool Solid::newton(int& iterations, std::string& reason) {
       for (std::size_t h = history.size() > 4 ? history.size() - 4 : 0; h < history.size(); ++h)
         ref = std::max(ref, history[h]);
       const bool finite = std::isfinite(norm);
-      if (finite && (norm < (1.0 - 1e-4 * alpha) * ref ||
-                     norm <= m.options.residual_tolerance * m.scale)) {
+      if (finite &&
+          (norm < (1.0 - 1e-4 * alpha) * ref || norm <= m.options.residual_tolerance * m.scale)) {
         accepted = true;
         break;
       }

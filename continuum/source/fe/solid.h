@@ -47,7 +47,7 @@ using FibreField = std::function<std::vector<Eigen::Vector3d>(const dealii::Poin
 /// Three-field (condensed) Q_k / DG P_{k-1} finite-strain solid with follower pressure, dead
 /// tractions and an optional global axial mode, solved by Newton with line search.
 class Solid {
-public:
+ public:
   Solid(MPI_Comm comm, Tria& tria, const GohParameters& material, FibreField fibres,
         SolidBoundary boundary, const FeSolverOptions& options, double force_floor);
   ~Solid();
@@ -59,6 +59,11 @@ public:
   /// model: the force on the modelled part), else Δ is held at its current value.
   bool axial_free = false;
   std::function<double()> axial_target = [] { return 0.0; };
+  /// Optional derivative of axial_target() with respect to the displacement dofs, as (dof,
+  /// value) pairs of locally owned dofs (a target containing π r_in² P depends on u; leaving
+  /// this empty makes Newton converge only linearly for such targets).
+  std::function<void(std::vector<std::pair<dealii::types::global_dof_index, double>>&)>
+      axial_target_gradient;
 
   /// Sets Δ (adds (Δ − Δ_old) g to the displacement).
   void set_axial_delta(double delta);
@@ -71,6 +76,14 @@ public:
   /// State save / restore for step cutting.
   void save();
   void restore();
+
+  /// Secant predictor along a load path: reset_path() forgets the recorded states,
+  /// mark_converged() records the current (converged) state, predict(f) adds
+  /// f · (last − previous recorded state) to the state (no-op, returns false, with fewer than
+  /// two recorded states).
+  void reset_path();
+  void mark_converged();
+  bool predict(double factor);
 
   /// Locally owned support points: (dof index, component, reference point).
   struct SupportPoint {
@@ -96,7 +109,7 @@ public:
   std::string linear_solver_name() const;
   MPI_Comm comm() const { return comm_; }
 
-private:
+ private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
   MPI_Comm comm_;

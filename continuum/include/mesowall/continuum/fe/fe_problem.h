@@ -21,17 +21,17 @@ namespace mesowall::continuum::fe {
 
 /// Numerical options shared by every FE problem.
 struct FeSolverOptions {
-  int degree = 2;                   ///< displacement degree (1 or 2; 2 recommended)
-  double bulk_modulus_ratio = 1e5;  ///< K/μ used if GohParameters::bulk_modulus is 0
-  int max_newton_iterations = 30;   ///< per load (sub)step
-  double residual_tolerance = 1e-10; ///< ||R|| ≤ tol · (load scale) ends a step
-  int n_substeps = 1;               ///< equal substeps between consecutive output loads
-  int max_step_cuts = 10;           ///< halvings of a failed substep before giving up (throws)
+  int degree = 2;                     ///< displacement degree (1 or 2; 2 recommended)
+  double bulk_modulus_ratio = 1e5;    ///< K/μ used if GohParameters::bulk_modulus is 0
+  int max_newton_iterations = 30;     ///< per load (sub)step
+  double residual_tolerance = 1e-10;  ///< ||R|| ≤ tol · (load scale) ends a step
+  int n_substeps = 1;                 ///< equal substeps between consecutive output loads
+  int max_step_cuts = 10;             ///< halvings of a failed substep before giving up (throws)
   std::string linear_solver = "auto"; ///< "direct" (MUMPS), "iterative" (GMRES + AMG), "auto"
-  long max_direct_dofs = 150000;    ///< "auto" uses the direct solver up to this many DoFs
-  std::string output_dir;           ///< if not empty: VTU/PVTU (+ .pvd) per output load there
-  std::string output_name = "fe";   ///< file name stem of the VTU output
-  bool verbose = false;             ///< Newton progress on rank 0 (stdout)
+  long max_direct_dofs = 150000;      ///< "auto" uses the direct solver up to this many DoFs
+  std::string output_dir;             ///< if not empty: VTU/PVTU (+ .pvd) per output load there
+  std::string output_name = "fe";     ///< file name stem of the VTU output
+  bool verbose = false;               ///< Newton progress on rank 0 (stdout)
 };
 
 /// Axial condition of a tube segment (planar end sections in every mode).
@@ -54,16 +54,16 @@ enum class TubeSweep {
 /// cells (the solution is homogeneous along z); `refinement` r gives n_radial = 2^r,
 /// n_circ = 4 · 2^r unless n_radial / n_circumferential are set (> 0).
 struct FeTubeProblem {
-  GohParameters material;     ///< fibre a0 in the local (e_r, e_θ, e_z) basis
-  double R = 4.745;           ///< reference mid-surface radius, mm
-  double H = 0.43;            ///< reference wall thickness, mm
-  double length = 0.0;        ///< axial length of the modelled segment, mm (0: = H)
+  GohParameters material; ///< fibre a0 in the local (e_r, e_θ, e_z) basis
+  double R = 4.745;       ///< reference mid-surface radius, mm
+  double H = 0.43;        ///< reference wall thickness, mm
+  double length = 0.0;    ///< axial length of the modelled segment, mm (0: = H)
   AxialMode axial_mode = AxialMode::open;
   double lambda_z = 1.0;       ///< prescribed λz (stretch mode; also the initial state otherwise)
   double axial_force_mN = 0.0; ///< applied closed-vessel force f (force mode, pressure sweep)
   TubeSweep sweep = TubeSweep::pressure;
-  std::vector<double> loads;   ///< output load points (P in kPa or f in mN), from 0 upwards
-  double pressure_kPa = 0.0;   ///< fixed pressure of an axial-force sweep
+  std::vector<double> loads; ///< output load points (P in kPa or f in mN), from 0 upwards
+  double pressure_kPa = 0.0; ///< fixed pressure of an axial-force sweep
   int refinement = 1;
   int n_radial = 0;
   int n_circumferential = 0;
@@ -74,7 +74,7 @@ struct FeTubeProblem {
 /// loads, uniform reference traction F/(L H)), free faces. Modelled as one eighth (symmetry
 /// planes x = 0, y = 0, z = 0): n_cells × n_cells × 1 cells.
 struct FeSheetProblem {
-  GohParameters material;   ///< fibre a0 Cartesian (x, y, z)
+  GohParameters material; ///< fibre a0 Cartesian (x, y, z)
   double Lx = 10.0, Ly = 10.0, H = 0.5;
   std::vector<double> forces_mN; ///< output loads F (total force on one edge), mN
   int n_cells = 2;
@@ -86,8 +86,11 @@ struct FeSheetProblem {
 /// outward normal), `fixed_id` is clamped (u = 0), `symmetry_x_id` / `_y_id` / `_z_id` have zero
 /// normal displacement (planes normal to x / y / z). Ids that are absent are simply unused.
 struct FeMeshProblem {
-  GohParameters material;       ///< a0 Cartesian, or local (e_r, e_θ, e_z) about the z axis
+  GohParameters material; ///< a0 Cartesian, or local (e_r, e_θ, e_z) about the z axis
   bool cylindrical_fibres = false;
+  /// Attach a CylindricalManifold about the z axis to every cell (tube meshes: refined cells and
+  /// the MappingQ of the element then follow the exact circles instead of flat facets).
+  bool cylindrical_manifold = false;
   std::string msh_file;
   std::vector<double> pressures_kPa;
   int pressure_id = 1;
@@ -101,20 +104,20 @@ struct FeMeshProblem {
 
 /// Result of an FE run (identical on every rank).
 struct FeRun {
-  /// Tube: P_kPa (or F_mN), lambda_theta ((r_in + r_out) / 2R, as the thick wall), lambda_z, outer_diameter_mm (2 r_out),
-  /// r_in_mm, axial_force_mN (closed-vessel applied force f = N_wall − π r_in² P),
-  /// wall_axial_force_mN (N_wall), thickness_mm, newton_iterations, step_seconds.
+  /// Tube: P_kPa (or F_mN), lambda_theta ((r_in + r_out) / 2R, as the thick wall), lambda_z,
+  /// outer_diameter_mm (2 r_out), r_in_mm, axial_force_mN (closed-vessel applied force f = N_wall −
+  /// π r_in² P), wall_axial_force_mN (N_wall), thickness_mm, newton_iterations, step_seconds.
   /// Sheet: F_mN, lambda_x, lambda_y, thickness_mm, newton_iterations, step_seconds.
   /// Mesh: P_kPa, max_displacement_mm, newton_iterations, step_seconds.
   Table table;
-  long n_dofs = 0;                     ///< displacement DoFs
-  long n_cells = 0;                    ///< active cells
-  int n_ranks = 1;                     ///< MPI ranks used
-  std::vector<int> newton_iterations;  ///< per output load (sum over its substeps)
-  std::vector<double> step_seconds;    ///< wall time per output load
-  int n_step_cuts = 0;                 ///< substep halvings that were needed
-  double wall_seconds = 0.0;           ///< total, including setup
-  std::string linear_solver;           ///< what was used ("direct MUMPS", "GMRES+AMG")
+  long n_dofs = 0;                    ///< displacement DoFs
+  long n_cells = 0;                   ///< active cells
+  int n_ranks = 1;                    ///< MPI ranks used
+  std::vector<int> newton_iterations; ///< per output load (sum over its substeps)
+  std::vector<double> step_seconds;   ///< wall time per output load
+  int n_step_cuts = 0;                ///< substep halvings that were needed
+  double wall_seconds = 0.0;          ///< total, including setup
+  std::string linear_solver;          ///< what was used ("direct MUMPS", "GMRES+AMG")
 };
 
 /// Solves a tube load path. Throws std::runtime_error (step, load, reason) if a step fails
