@@ -21,15 +21,17 @@ namespace mesowall::dpd {
 /// A9) is exactly eq. 2.11 (attractive). The force is continuous at lambda = 1 (zero on both
 /// sides); its derivative jumps.
 ///
-/// Guard: with \f$ s = k_2E^2 \f$, for \f$ s > s_c \f$ (exponent_cap(), 600) \f$ e^s \f$ is
+/// Guard: with \f$ s = k_2E^2 \f$, for \f$ s > s_c \f$ (exponent_cap(), 300) \f$ e^s \f$ is
 /// replaced by its second-order Taylor continuation \f$ e^{s_c}(1 + d + d^2/2) \f$, \f$ d = s -
 /// s_c \f$: energy, force and Hessian stay finite and C1/C2-continuous (no inf/NaN even at fibre
 /// stretch 1.5 with k2 = 524.6, s = 820), and check() reports every bond beyond the cap so a
-/// solver can back off. k2 = 0 gives the limit \f$ V_0 k_1 E^2/2 \f$.
+/// solver can back off. The cap keeps forces below ~1e135 mN, so that squared norms of forces and
+/// residuals (Eigen norm(), up to 1e308) cannot overflow either; for k2 = 524.6 it is fibre
+/// stretch 1.325. k2 = 0 gives the limit \f$ V_0 k_1 E^2/2 \f$.
 class FibreSprings : public ForceTerm {
  public:
-  /// Exponent k2 E^2 above which e^s is continued polynomially (e^600 ~ 3.8e260).
-  static constexpr double exponent_cap() { return 600.0; }
+  /// Exponent k2 E^2 above which e^s is continued polynomially (e^300 ~ 1.9e130).
+  static constexpr double exponent_cap() { return 300.0; }
 
   /// Builds one spring per fibre bond; throws if laws.size() != number of families or d_f0 has
   /// the wrong size.
