@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <stdexcept>
 
@@ -16,7 +17,9 @@ namespace mesowall::dpd {
 
 namespace {
 
-bool is_tube(const Scene& scene) { return scene.config.geometry.kind == GeometryConfig::Kind::tube; }
+bool is_tube(const Scene& scene) {
+  return scene.config.geometry.kind == GeometryConfig::Kind::tube;
+}
 
 const std::vector<int>& group(const Scene& scene, const char* name) {
   const auto it = scene.mesh.topology.groups.find(name);
@@ -56,8 +59,8 @@ void pin_rigid_modes(const Scene& scene, Constraints& c) {
     int c0 = -1;
     for (Eigen::Index i = 0; i < n; ++i)
       if (m.kind[static_cast<std::size_t>(i)] == ParticleKind::matrix &&
-          (c0 < 0 || (m.X0.col(i).head<2>() - centre).norm() <
-                         (m.X0.col(c0).head<2>() - centre).norm()))
+          (c0 < 0 ||
+           (m.X0.col(i).head<2>() - centre).norm() < (m.X0.col(c0).head<2>() - centre).norm()))
         c0 = static_cast<int>(i);
     int c1 = -1;
     const double tol = 1e-9 * (hi - lo).norm();
@@ -143,8 +146,8 @@ LoadApplier make_load_applier(const Scene& scene) {
         zb += x(2, i);
         Zb += X0(2, i);
       }
-      const double lam_now = (zt / zmax.size() - zb / zmin.size()) /
-                             (Zt / zmax.size() - Zb / zmin.size());
+      const double lam_now =
+          (zt / zmax.size() - zb / zmin.size()) / (Zt / zmax.size() - Zb / zmin.size());
       const double ratio = load.axial_stretch / lam_now;
       if (std::abs(ratio - 1.0) > 1e-14)
         for (Eigen::Index i = 0; i < x.cols(); ++i)
@@ -201,11 +204,10 @@ DpdRun run_quasi_static(Scene& scene, const RunOptions& options) {
       run.table.columns.push_back("P_kPa");
     for (const char* c : {"lambda_theta", "lambda_z", "outer_diameter_mm", "r_in_mm",
                           "thickness_mm", "axial_force_mN", "axial_force_closed_mN",
-                          "iterations", "residual"})
+                          "end_axial_force_mN", "end_stretch", "iterations", "residual"})
       run.table.columns.push_back(c);
   } else {
-    run.table.columns = {"F_mN", "lambda_x", "lambda_y", "thickness_mm", "iterations",
-                         "residual"};
+    run.table.columns = {"F_mN", "lambda_x", "lambda_y", "thickness_mm", "iterations", "residual"};
   }
   std::unique_ptr<TubeRegions> tregions;
   std::unique_ptr<SheetRegions> sregions;
@@ -213,18 +215,76 @@ DpdRun run_quasi_static(Scene& scene, const RunOptions& options) {
     tregions = std::make_unique<TubeRegions>(tube_regions(scene.mesh));
   else
     sregions = std::make_unique<SheetRegions>(sheet_regions(scene.mesh));
-  const std::vector<int>* zmax =
-      tube ? &scene.mesh.topology.groups.at("z_max") : nullptr;
+  const std::vector<int>* zmax = tube ? &scene.mesh.topology.groups.at("z_max") : nullptr;
 
-  LoadStep previous; // the reference state: no load, lambda_z free
+  // Prescribed stretch and axial force refer to the middle third of the tube (SPEC §3
+  // "Measurement"): the end rings carry end effects (the lattice rows there have half cells), so
+  // the end-to-end stretch / end-ring force is corrected until the middle-third lambda_z / the
+  // wall force through the middle section equals the requested value.
+  const bool has_edges = scene.find_term("edge_forces") != nullptr;
+  const double z_cut = tube ? middle_section_z(*tregions) : 0.0;
+  const double force_tol_scale = std::max(scene.force_unit, 1e-12);
+  double stretch_ratio = 1.0; // end-to-end stretch / middle-third stretch of the last step
+  double force_offset = 0.0;  // end-ring force - middle-section force of the last step
+  LoadStep previous;          // the loads applied at the ends in the last converged state
   scene.update_state();
   scene.compute_forces();
   for (std::size_t k = 0; k < path.size(); ++k) {
     const LoadStep& load = path[k];
+    const bool prescribed = tube && std::isfinite(load.axial_stretch);
+    const bool match_stretch = options.match_middle_section && prescribed;
+    const bool match_force = options.match_middle_section && tube && !prescribed && has_edges;
+    LoadStep applied = load;
+    if (match_stretch)
+      applied.axial_stretch = 1.0 + stretch_ratio * (load.axial_stretch - 1.0);
+    if (match_force)
+      applied.axial_force_mN = load.axial_force_mN + force_offset;
     LoadStepOutcome out;
+    int n_match = 0;
     try {
-      out = solve_load_step(scene, *solver, apply, previous, load, static_cast<int>(k),
+      out = solve_load_step(scene, *solver, apply, previous, applied, static_cast<int>(k),
                             options.max_cuts, verbose);
+      double e_prev = std::numeric_limits<double>::quiet_NaN(), m_prev = e_prev;
+      for (; (match_stretch || match_force) && n_match < options.max_matching_iterations;
+           ++n_match) {
+        LoadStep next = applied;
+        if (match_stretch) {
+          const double m =
+              measure_tube(*tregions, scene.particles.x, scene.particles.thickness).lambda_z;
+          const double err = m - load.axial_stretch;
+          if (std::abs(err) <= options.stretch_tolerance)
+            break;
+          const double e = applied.axial_stretch;
+          double slope = (e - 1.0) / std::max(m - 1.0, 1e-12); // d(end)/d(middle)
+          if (!(std::abs(load.axial_stretch - 1.0) > 1e-12) || !std::isfinite(slope))
+            slope = 1.0;
+          if (std::isfinite(e_prev) && std::abs(m - m_prev) > 1e-14)
+            slope = (e - e_prev) / (m - m_prev);
+          e_prev = e;
+          m_prev = m;
+          next.axial_stretch = e - slope * err;
+        } else {
+          const double t = section_axial_force(scene, z_cut);
+          const double err = t - load.axial_force_mN;
+          if (std::abs(err) <=
+              options.force_tolerance * std::max(std::abs(load.axial_force_mN), force_tol_scale))
+            break;
+          next.axial_force_mN = applied.axial_force_mN - err;
+        }
+        const LoadStepOutcome more = solve_load_step(
+            scene, *solver, apply, applied, next, static_cast<int>(k), options.max_cuts, verbose);
+        out.iterations += more.iterations;
+        out.n_cuts += more.n_cuts;
+        out.report = more.report;
+        applied = next;
+      }
+      if ((match_stretch || match_force) && n_match >= options.max_matching_iterations)
+        throw DivergenceError("load step " + std::to_string(k) + " (" + describe(load) +
+                                  "): the middle-section " +
+                                  (match_stretch ? "stretch" : "axial force") +
+                                  " did not reach the requested value in " +
+                                  std::to_string(n_match) + " end-load corrections",
+                              static_cast<int>(k));
     } catch (const DivergenceError& e) {
       run.failure = e.what();
       run.wall_seconds =
@@ -235,22 +295,30 @@ DpdRun run_quasi_static(Scene& scene, const RunOptions& options) {
         throw;
       return run;
     }
-    previous = load;
+    previous = applied;
     run.iterations_per_step.push_back(out.iterations);
     run.cuts_per_step.push_back(out.n_cuts);
+    run.matching_per_step.push_back(n_match);
     std::vector<double> row;
     if (tube) {
       const TubeObservables o =
           measure_tube(*tregions, scene.particles.x, scene.particles.thickness);
-      const double axial = std::isfinite(load.axial_stretch)
-                               ? axial_reaction(*zmax, scene.particles.f)
-                               : load.axial_force_mN;
+      if (prescribed && std::abs(o.lambda_z - 1.0) > 1e-9 &&
+          std::abs(load.axial_stretch - 1.0) > 1e-9)
+        stretch_ratio = (applied.axial_stretch - 1.0) / (o.lambda_z - 1.0);
+      const double end_force =
+          prescribed ? axial_reaction(*zmax, scene.particles.f) : applied.axial_force_mN;
+      const double axial = section_axial_force(scene, z_cut);
+      if (match_force)
+        force_offset = applied.axial_force_mN - axial;
       const double pi = std::acos(-1.0);
       row = {force_first ? load.axial_force_mN : load.pressure_kPa};
       if (force_first)
         row.push_back(load.pressure_kPa);
-      for (double v : {o.lambda_theta, o.lambda_z, o.outer_diameter, o.r_in, o.thickness, axial,
-                       axial - pi * o.r_in * o.r_in * load.pressure_kPa})
+      for (double v :
+           {o.lambda_theta, o.lambda_z, o.outer_diameter, o.r_in, o.thickness, axial,
+            axial - pi * o.r_in * o.r_in * load.pressure_kPa, end_force,
+            prescribed ? applied.axial_stretch : std::numeric_limits<double>::quiet_NaN()})
         row.push_back(v);
     } else {
       const SheetObservables o =
@@ -263,8 +331,8 @@ DpdRun run_quasi_static(Scene& scene, const RunOptions& options) {
     if (vtk)
       vtk->write(scene, row.front());
     if (verbose) {
-      std::cerr << "step " << k + 1 << "/" << path.size() << " (" << describe(load) << "): "
-                << out.iterations << " iterations, " << out.n_cuts << " cuts, residual "
+      std::cerr << "step " << k + 1 << "/" << path.size() << " (" << describe(load)
+                << "): " << out.iterations << " iterations, " << out.n_cuts << " cuts, residual "
                 << out.report.residual << ";";
       for (std::size_t c = 1; c + 2 < row.size(); ++c)
         std::cerr << " " << run.table.columns[c] << " " << row[c];

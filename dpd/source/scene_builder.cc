@@ -53,12 +53,38 @@ std::vector<FibreLaw> fibre_laws(const WallMesh& mesh, const FibreConfig& config
   return laws;
 }
 
+int halve_end_row_circumferential_cells(WallMesh& mesh) {
+  const auto& groups = mesh.topology.groups;
+  int n = 0;
+  for (const char* name : {"z_min", "z_max"}) {
+    const auto it = groups.find(name);
+    if (it == groups.end())
+      continue;
+    std::vector<char> in(static_cast<std::size_t>(mesh.X0.cols()), 0);
+    for (int i : it->second)
+      in[static_cast<std::size_t>(i)] = 1;
+    for (auto& family : mesh.topology.fibre_families) {
+      if (family.name != "circumferential")
+        continue;
+      for (std::size_t b = 0; b < family.bonds.size(); ++b)
+        if (in[static_cast<std::size_t>(family.bonds[b][0])] &&
+            in[static_cast<std::size_t>(family.bonds[b][1])]) {
+          family.d_f0[b] *= 0.5;
+          ++n;
+        }
+    }
+  }
+  return n;
+}
+
 Scene build_scene(const SceneConfig& config) {
   Scene scene;
   scene.config = config;
   const bool tube = config.geometry.kind == GeometryConfig::Kind::tube;
-  scene.mesh = tube ? make_tube(config.geometry, config.fibres)
-                    : make_sheet(config.geometry, config.fibres);
+  scene.mesh =
+      tube ? make_tube(config.geometry, config.fibres) : make_sheet(config.geometry, config.fibres);
+  if (tube)
+    halve_end_row_circumferential_cells(scene.mesh);
   const WallMesh& mesh = scene.mesh;
   const Eigen::Index n = mesh.X0.cols();
   Particles& p = scene.particles;
@@ -72,9 +98,8 @@ Scene build_scene(const SceneConfig& config) {
   scene.thickness_model = [field](const Positions& x, Eigen::VectorXd& hp, Eigen::VectorXd& ht) {
     field->compute(x, hp, ht);
   };
-  scene.force_unit =
-      config.matrix.mu0 * config.geometry.thickness * config.geometry.l0 /
-      std::pow(2.0, config.geometry.refinement);
+  scene.force_unit = config.matrix.mu0 * config.geometry.thickness * config.geometry.l0 /
+                     std::pow(2.0, config.geometry.refinement);
   if (!(scene.force_unit > 0.0))
     scene.force_unit = 1.0;
 

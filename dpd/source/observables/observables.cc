@@ -89,6 +89,30 @@ double axial_reaction(const std::vector<int>& group, const Positions& f) {
   return s;
 }
 
+double section_axial_force(const Scene& scene, double z_cut) {
+  const Positions& x = scene.particles.x;
+  Positions f = Positions::Zero(3, x.cols());
+  for (const auto& term : scene.terms)
+    if (term->is_internal())
+      term->add_forces(x, f);
+  double s = 0.0;
+  for (Eigen::Index i = 0; i < x.cols(); ++i)
+    if (scene.mesh.X0(2, i) > z_cut)
+      s -= f(2, i);
+  return s;
+}
+
+double middle_section_z(const TubeRegions& r) {
+  const double zc = 0.5 * (r.z_min0 + r.z_max0);
+  std::size_t best = 0;
+  for (std::size_t k = 1; k < r.ring_z0.size(); ++k)
+    if (std::abs(r.ring_z0[k] - zc) < std::abs(r.ring_z0[best] - zc))
+      best = k;
+  if (best + 1 >= r.ring_z0.size())
+    throw std::runtime_error("middle_section_z: the tube has no ring above its middle ring");
+  return 0.5 * (r.ring_z0[best] + r.ring_z0[best + 1]);
+}
+
 SheetRegions sheet_regions(const WallMesh& mesh) {
   SheetRegions r;
   auto group = [&](const char* name) -> const std::vector<int>& {

@@ -34,22 +34,48 @@ std::string at_iteration(int it, const std::string& what) {
 }
 
 /// Full (non-symmetric) load stiffness K = -df/dx of the luminal pressure face forces
-/// f_i = P_eff/6 (x2 - x1) x (x3 - x1) on each vertex of a triangle (P_eff frozen):
-/// df/dx1 = P_eff/6 [x3 - x2]x, df/dx2 = -P_eff/6 [x3 - x1]x, df/dx3 = P_eff/6 [x2 - x1]x.
+/// f_i = P g_t/6 N_t on each vertex of a triangle, N_t = (x2 - x1) x (x3 - x1):
+/// df/dx1 = P g/6 [x3 - x2]x, df/dx2 = -P g/6 [x3 - x1]x, df/dx3 = P g/6 [x2 - x1]x, plus the
+/// derivative of the thin-wall factor g_t = (r_t - h_t/2)/r_t = 1 - q_t, q_t = h0A0/(2 A_t r_t)
+/// (h_t = h0 A0/A_t, r_t the centroid distance from the axis), which the term freezes within a
+/// force evaluation: grad_b g = q (grad_b A / A + grad_b r / r), grad_b A = (x_{b+1} - x_{b+2}) x n
+/// / 2, grad_b r = (c_x, c_y, 0) / (3 r). Without it Newton converges only linearly (rate ~0.5 on
+/// the carotid tube, where h/(2 r) reaches 0.16). q_t is recovered from the frozen ratio at x.
 void add_pressure_jacobian(const LuminalPressure& term, const WallMesh& mesh, const Positions& x,
                            Triplets& t) {
   const auto& tris = mesh.topology.triangles;
   for (std::size_t k = 0; k < tris.size(); ++k) {
     const auto& v = tris[k];
     const double c = term.pressure() * term.ratio(k) / 6.0;
-    if (c == 0.0)
+    if (term.pressure() == 0.0)
       continue;
     const Eigen::Vector3d x1 = x.col(v[0]), x2 = x.col(v[1]), x3 = x.col(v[2]);
     const Eigen::Matrix3d d[3] = {c * cross_matrix(x3 - x2), -c * cross_matrix(x3 - x1),
                                   c * cross_matrix(x2 - x1)};
+    // Derivative of the frozen factor.
+    const Eigen::Vector3d N = (x2 - x1).cross(x3 - x1);
+    const double two_a = N.norm();
+    const Eigen::Vector3d cen = (x1 + x2 + x3) / 3.0;
+    const double r = std::hypot(cen.x(), cen.y());
+    const double q = 1.0 - term.ratio(k);
+    Eigen::Vector3d grad_g[3];
+    const bool with_g = q != 0.0 && two_a > 0.0 && r > 0.0;
+    if (with_g) {
+      const Eigen::Vector3d n = N / two_a;
+      const double area = 0.5 * two_a;
+      const Eigen::Vector3d grad_r(cen.x() / (3.0 * r), cen.y() / (3.0 * r), 0.0);
+      const Eigen::Vector3d xs[3] = {x1, x2, x3};
+      for (int b = 0; b < 3; ++b) {
+        const Eigen::Vector3d grad_a = 0.5 * (xs[(b + 1) % 3] - xs[(b + 2) % 3]).cross(n);
+        grad_g[b] = q * (grad_a / area + grad_r / r);
+      }
+    }
+    const double p6 = term.pressure() / 6.0;
     for (int a = 0; a < 3; ++a)     // force on vertex a (the same for all three)
       for (int b = 0; b < 3; ++b) { // derivative with respect to vertex b
-        const Eigen::Matrix3d kblk = -d[b];
+        Eigen::Matrix3d kblk = -d[b];
+        if (with_g)
+          kblk -= p6 * N * grad_g[b].transpose();
         push_block(t, v[a], v[b], kblk);
       }
   }
@@ -104,8 +130,10 @@ SolveReport NewtonSolver::solve(Scene& scene, const Constraints& constraints) {
   Eigen::VectorXd rhs(n_free), dx(n_free);
   Positions x0(3, n), ftrial(3, n);
   double mu = 0.0; // Levenberg-Marquardt shift, kept between iterations and relaxed on success
-  bool analyzed = false;
-  Eigen::Index last_nnz = -1;
+  bool analyzed = false, lu_analyzed = false;
+  bool force_shift = false; // the last exact Newton step failed its line search
+  int n_retries = 0;
+  Eigen::Index last_nnz = -1, last_lu_nnz = -1;
 
   for (int it = 1; it <= options_.max_iterations; ++it) {
     if (res.relative <= options_.tolerance) {
@@ -143,21 +171,30 @@ SolveReport NewtonSolver::solve(Scene& scene, const Constraints& constraints) {
     for (int k = 0; k < n_free; ++k)
       rhs[k] = p.f.data()[dof_of_free[static_cast<std::size_t>(k)]];
 
-    // Factorize with the smallest shift that gives a positive definite matrix.
+    // Newton direction. First the unshifted tangent (the exact Newton step, which also converges
+    // to equilibria that are saddles of the energy, e.g. the unwrinkled open tube whose matrix is
+    // in axial compression); if that fails (singular, or its line search fails) the smallest
+    // Levenberg-Marquardt shift that gives a positive definite matrix.
     bool factored = false;
+    bool plain = options_.allow_saddle && mu == 0.0 && !force_shift;
     for (int attempt = 0; attempt < 30; ++attempt) {
       Ks = mu > 0.0 ? SpMat(K + mu * shift) : K;
       if (!symmetric) {
-        lu.analyzePattern(Ks);
+        if (!lu_analyzed || Ks.nonZeros() != last_lu_nnz) {
+          lu.analyzePattern(Ks);
+          lu_analyzed = true;
+          last_lu_nnz = Ks.nonZeros();
+        }
         lu.factorize(Ks);
         ++report.n_factorizations;
         if (lu.info() == Eigen::Success) {
           dx = lu.solve(rhs);
-          if (dx.allFinite() && dx.dot(rhs) > 0.0) {
+          if (dx.allFinite() && (plain || dx.dot(rhs) > 0.0)) {
             factored = true;
             break;
           }
         }
+        plain = false;
         mu = mu > 0.0 ? 10.0 * mu : 1e-10 * diag_scale;
         continue;
       }
@@ -168,15 +205,19 @@ SolveReport NewtonSolver::solve(Scene& scene, const Constraints& constraints) {
       }
       ldlt.factorize(Ks);
       ++report.n_factorizations;
-      if (ldlt.info() == Eigen::Success && ldlt.vectorD().minCoeff() > 0.0) {
+      if (ldlt.info() == Eigen::Success &&
+          (plain ? ldlt.vectorD().cwiseAbs().minCoeff() > 1e-14 * diag_scale
+                 : ldlt.vectorD().minCoeff() > 0.0)) {
         dx = ldlt.solve(rhs);
-        if (dx.allFinite() && dx.dot(rhs) > 0.0) {
+        if (dx.allFinite() && (plain || dx.dot(rhs) > 0.0)) {
           factored = true;
           break;
         }
       }
+      plain = false;
       mu = mu > 0.0 ? 10.0 * mu : 1e-10 * diag_scale;
     }
+    force_shift = false;
     if (!factored) {
       report.failure =
           at_iteration(it, "no positive definite shifted Hessian (mu = " + std::to_string(mu) +
@@ -205,7 +246,7 @@ SolveReport NewtonSolver::solve(Scene& scene, const Constraints& constraints) {
         last_reject = "non-finite energy";
         continue;
       }
-      if (scene.conservative && e <= energy - 1e-4 * alpha * slope) {
+      if (scene.conservative && slope > 0.0 && e <= energy - 1e-4 * alpha * slope) {
         accepted = true;
         break;
       }
@@ -218,6 +259,17 @@ SolveReport NewtonSolver::solve(Scene& scene, const Constraints& constraints) {
         break;
       }
       last_reject = "no decrease of energy or residual";
+    }
+    if (!accepted && plain) {
+      // The exact Newton step did not reduce the residual: retry this iteration shifted.
+      p.x = x0;
+      force_shift = true;
+      if (mu == 0.0)
+        mu = 1e-10 * diag_scale;
+      --it;
+      if (++n_retries > options_.max_iterations)
+        break;
+      continue;
     }
     if (!accepted) {
       p.x = x0;

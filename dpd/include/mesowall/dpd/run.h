@@ -14,16 +14,25 @@ namespace mesowall::dpd {
 
 /// Options of run_quasi_static beyond the SceneConfig.
 struct RunOptions {
-  std::string vtk_directory;     ///< if not empty: particles_NNNN.vtu, bonds_NNNN.vtp, *.pvd
-  bool verbose = false;          ///< progress lines on stderr (also if config.solver.verbose)
-  int max_cuts = 8;              ///< load-step cutting: smallest increment 2^-max_cuts
-  bool throw_on_failure = true;  ///< false: return the converged rows, completed = false
+  std::string vtk_directory;    ///< if not empty: particles_NNNN.vtu, bonds_NNNN.vtp, *.pvd
+  bool verbose = false;         ///< progress lines on stderr (also if config.solver.verbose)
+  int max_cuts = 8;             ///< load-step cutting: smallest increment 2^-max_cuts
+  bool throw_on_failure = true; ///< false: return the converged rows, completed = false
+  /// Tubes: a prescribed lambda_z is the middle-third stretch and a prescribed axial force is the
+  /// wall force through the middle section (SPEC §3 "Measurement"); the end-ring stretch / force
+  /// is corrected (secant / fixed point) until they match. false: imposed at the end rings.
+  bool match_middle_section = true;
+  double stretch_tolerance = 1e-7; ///< on the middle-third lambda_z (absolute)
+  double force_tolerance = 1e-7;   ///< on the section force, relative to max(|f|, mu0 H l0)
+  int max_matching_iterations = 12;
 };
 
 /// Result of a quasi-static run.
 struct DpdRun {
   /// Tube: P_kPa (or F_mN first when only the axial force varies), lambda_theta, lambda_z,
-  /// outer_diameter_mm, r_in_mm, thickness_mm, axial_force_mN, axial_force_closed_mN,
+  /// outer_diameter_mm, r_in_mm, thickness_mm, axial_force_mN (wall force through the middle
+  /// section), axial_force_closed_mN (= axial_force_mN - pi r_in^2 P), end_axial_force_mN (end-ring
+  /// reaction or applied force), end_stretch (applied end-to-end stretch, NaN if free),
   /// iterations, residual. Sheet: F_mN, lambda_x, lambda_y, thickness_mm, iterations, residual.
   /// One row per converged load step.
   Table table;
@@ -32,6 +41,7 @@ struct DpdRun {
   int n_matrix_particles = 0, n_fibre_particles = 0;
   std::vector<int> iterations_per_step; ///< summed over sub-steps of each load step
   std::vector<int> cuts_per_step;       ///< failed attempts that were cut
+  std::vector<int> matching_per_step;   ///< end-load corrections (match_middle_section)
   std::string method;                   ///< "newton" or "fire"
   std::string terms;                    ///< term list
   bool completed = false;               ///< every load step converged

@@ -27,4 +27,11 @@ TermSelection select_terms(const SceneConfig& config);
 /// "circumferential" -> config.circumferential, "axial" -> config.axial (throws otherwise).
 std::vector<FibreLaw> fibre_laws(const WallMesh& mesh, const FibreConfig& config);
 
+/// Four-fibre tubes: halves d_f0 of the circumferential bonds that lie on an end ring (both
+/// particles in "z_min" or both in "z_max"). An end row of the fibre lattice represents half a row
+/// spacing of wall (its cell is cut by the end plane), so with the interior d_f0 = l0 cos(alpha)
+/// it would carry twice the hoop stiffness of its area and pull the end rings inwards
+/// (docs/dpd-quasi-static.md). Returns the number of bonds changed.
+int halve_end_row_circumferential_cells(WallMesh& mesh);
+
 } // namespace mesowall::dpd

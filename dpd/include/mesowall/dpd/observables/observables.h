@@ -4,6 +4,7 @@
 /// regions (middle third of a tube, middle half of each sheet edge).
 
 #include <mesowall/dpd/particles.h>
+#include <mesowall/dpd/scene.h>
 #include <mesowall/dpd/wall_mesh.h>
 
 #include <vector>
@@ -41,6 +42,16 @@ TubeObservables measure_tube(const TubeRegions& regions, const Positions& x,
 /// Axial reaction on a particle group: -sum of the z components of the (constraint-free) forces f
 /// on the group (mN), i.e. the force the grip exerts on the wall, positive in tension at z_max.
 double axial_reaction(const std::vector<int>& group, const Positions& f);
+
+/// Axial force transmitted through the tube's cross-section at reference height z_cut (mN,
+/// positive in tension): minus the z sum of the internal (is_internal() terms) forces on the
+/// particles with reference z above z_cut. This is the wall resultant 2 pi r_mid h sigma_zz of the
+/// membrane at that section; unlike the end-ring reaction it includes the axial pressure load on
+/// the part of the wall between the section and the end (end effects change the end radius).
+double section_axial_force(const Scene& scene, double z_cut);
+
+/// The reference height halfway between the middle ring of the tube and the ring above it (mm).
+double middle_section_z(const TubeRegions& regions);
 
 /// The matrix particles on the middle half of each sheet edge.
 struct SheetRegions {

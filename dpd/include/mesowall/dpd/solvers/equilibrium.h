@@ -33,6 +33,11 @@ struct EquilibriumOptions {
   /// Newton: use the full non-symmetric load stiffness of a LuminalPressure term (SparseLU)
   /// instead of the symmetric part its add_hessian() gives (SimplicialLDLT).
   bool full_pressure_jacobian = true;
+  /// Newton: take the exact (unshifted) Newton step first, even where the tangent is indefinite,
+  /// judging it by the force residual; the Levenberg-Marquardt shift is used only when that step
+  /// fails. This converges to equilibria that are saddle points of the energy (docs/
+  /// dpd-quasi-static.md: the open alpha = 40/50 deg tubes, whose matrix is in axial compression).
+  bool allow_saddle = true;
 };
 
 /// Drives a scene to equilibrium at its current loads; fixed DOFs keep their values in x.
@@ -58,10 +63,11 @@ class EquilibriumSolver {
 /// Hessian of the free DOFs from every term with has_hessian() (terms without one contribute
 /// nothing). The follower pressure load stiffness is included in full (non-symmetric, SparseLU
 /// with COLAMD ordering) unless options.full_pressure_jacobian is false (then its symmetric part,
-/// SimplicialLDLT); otherwise SimplicialLDLT. If the factorization fails or D has a non-positive entry, a diagonal shift mu I is added
-/// and increased tenfold until the factor is positive definite (Levenberg-Marquardt). Backtracking
-/// line search: a step length is accepted when every term's check() passes, the energy is finite
-/// and either the energy satisfies Armijo's condition or the force-residual norm decreases.
+/// SimplicialLDLT); otherwise SimplicialLDLT. If the factorization fails or D has a non-positive
+/// entry, a diagonal shift mu I is added and increased tenfold until the factor is positive
+/// definite (Levenberg-Marquardt). Backtracking line search: a step length is accepted when every
+/// term's check() passes, the energy is finite and either the energy satisfies Armijo's condition
+/// or the force-residual norm decreases.
 class NewtonSolver : public EquilibriumSolver {
  public:
   using EquilibriumSolver::EquilibriumSolver;
