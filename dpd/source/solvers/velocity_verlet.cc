@@ -101,6 +101,25 @@ void VelocityVerlet::drag_forces(const Positions& v) {
   }
 }
 
+void VelocityVerlet::conservative_forces() {
+  // forces only: the energies are state functions, evaluated when the audit is read
+  Particles& p = scene_.particles;
+  p.f.setZero(3, p.x.cols());
+  for (const auto& term : scene_.terms)
+    term->add_forces(p.x, p.f);
+  stale_ = true;
+}
+
+const EnergyAudit& VelocityVerlet::audit() const {
+  if (stale_) {
+    audit_.potential = scene_.energy(scene_.particles.x);
+    audit_.kinetic = kinetic_energy();
+    audit_.shadow = shadow_term() - shadow0_;
+    stale_ = false;
+  }
+  return audit_;
+}
+
 void VelocityVerlet::evaluate(double& potential) {
   Particles& p = scene_.particles;
   potential = scene_.compute_forces();
@@ -164,7 +183,8 @@ void VelocityVerlet::initialize() {
   const Eigen::Index n = p.size();
   for (std::size_t g = 0; g < drives_.size(); ++g) {
     for (int c = 0; c < 3; ++c)
-      vel_[g][c] = drives_[g].prescribed[static_cast<std::size_t>(c)] ? drives_[g].velocity[c] : 0.0;
+      vel_[g][c] =
+          drives_[g].prescribed[static_cast<std::size_t>(c)] ? drives_[g].velocity[c] : 0.0;
     disp_[g].setZero();
     for (int i : drives_[g].particles)
       p.v.col(i) = vel_[g];
@@ -185,6 +205,7 @@ void VelocityVerlet::initialize() {
   audit_ = EnergyAudit{};
   audit_.potential0 = audit_.potential = u;
   audit_.kinetic0 = audit_.kinetic = kinetic_energy();
+  stale_ = false;
   shadow0_ = shadow_term();
   removal_mismatch_ = 0.0;
 }
@@ -218,13 +239,13 @@ void VelocityVerlet::step() {
     audit_.coefficient_work += scene_.energy(p.x) - e1;
   }
   // conservative forces at x_{n+1}
-  double u = scene_.compute_forces();
+  conservative_forces();
   // predicted velocity for the dissipative forces
   v_pred_ = p.v;
   for (Eigen::Index i = 0; i < n; ++i)
     if (!driven_[static_cast<std::size_t>(i)])
-      v_pred_.col(i) += (0.5 * dt / p.mass[i]) *
-                        (p.f.col(i) + fd_old_.col(i) + fr_old_.col(i) + fg_old_.col(i));
+      v_pred_.col(i) +=
+          (0.5 * dt / p.mass[i]) * (p.f.col(i) + fd_old_.col(i) + fr_old_.col(i) + fg_old_.col(i));
   for (std::size_t g = 0; g < drives_.size(); ++g) {
     Eigen::Vector3d fg = Eigen::Vector3d::Zero();
     for (int i : drives_[g].particles)
@@ -256,7 +277,8 @@ void VelocityVerlet::step() {
     wr += 0.5 * (fr_old_.col(i) + fr_.col(i)).dot(dx);
     wg += 0.5 * (fg_old_.col(i) + fg_.col(i)).dot(dx);
     if (driven_[static_cast<std::size_t>(i)]) {
-      const RigidDrive& d = drives_[static_cast<std::size_t>(drive_of_[static_cast<std::size_t>(i)])];
+      const RigidDrive& d =
+          drives_[static_cast<std::size_t>(drive_of_[static_cast<std::size_t>(i)])];
       for (int c = 0; c < 3; ++c)
         if (d.prescribed[static_cast<std::size_t>(c)])
           wdrive -= 0.5 * (ftot_old_(c, i) + ftot_(c, i)) * dx[c];
@@ -266,9 +288,7 @@ void VelocityVerlet::step() {
   audit_.drag_dissipated -= wg;
   audit_.random_work += wr;
   audit_.drive_work += wdrive;
-  audit_.potential = u;
-  audit_.kinetic = kinetic_energy();
-  audit_.shadow = shadow_term() - shadow0_;
+  stale_ = true; // potential, kinetic and shadow terms: see audit()
   if (opt_.check_every > 0 && step_ % opt_.check_every == 0)
     check_state();
   if (after_step) {
@@ -278,16 +298,27 @@ void VelocityVerlet::step() {
 }
 
 void VelocityVerlet::terms_changed(double removed) {
+  // With an up-to-date audit the jump of U is compared with `removed` (removal_mismatch()); in the
+  // usual case (energies not evaluated during the run) only `removed` is charged.
+  const bool fresh = !stale_;
   const double u_before = audit_.potential;
   const double shadow_before = shadow_term();
-  double u = 0.0;
-  evaluate(u); // v_pred_ of this step: same DPD forces for unchanged pairs, same noise
-  audit_.potential = u;
+  // v_pred_ of this step: same DPD forces for unchanged pairs, same noise
+  conservative_forces();
+  drag_forces(v_pred_);
+  const Particles& p = scene_.particles;
+  if (pairs_) {
+    pairs_->compute(p.x, v_pred_, step_, dt_, fd_, fr_);
+    ftot_ = p.f + fd_ + fr_ + fg_;
+  } else {
+    ftot_ = p.f + fg_;
+  }
   audit_.broken += removed;
-  removal_mismatch_ += std::abs((u_before - u) - removed);
+  if (fresh)
+    removal_mismatch_ += std::abs((u_before - scene_.energy(p.x)) - removed);
   // the force jump changes the shadow term without any motion: rebase it
   shadow0_ += shadow_term() - shadow_before;
-  audit_.shadow = shadow_term() - shadow0_;
+  stale_ = true;
 }
 
 void VelocityVerlet::kick_drives(double half_dt, const Positions& f) {

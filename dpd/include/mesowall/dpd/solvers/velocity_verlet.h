@@ -27,16 +27,16 @@ struct RigidDrive {
 /// drive_work + random_work + coefficient_work
 ///   = (potential - potential0) + (kinetic - kinetic0) + dissipated + broken + shadow.
 struct EnergyAudit {
-  double potential0 = 0.0;        ///< U at the start
-  double kinetic0 = 0.0;          ///< K at the start
-  double potential = 0.0;         ///< U now (intact terms only)
-  double kinetic = 0.0;           ///< K now
-  double drive_work = 0.0;        ///< work of the rigid drives, -sum f . dx over driven particles
-  double random_work = 0.0;       ///< work of the DPD random forces
-  double dissipated = 0.0;        ///< energy removed by the DPD dissipative forces (>= 0)
-  double drag_dissipated = 0.0;   ///< energy removed by the lab-frame drag (>= 0; 0 without drag)
-  double broken = 0.0;            ///< energy held by bonds when they broke (as reported by the hook)
-  double coefficient_work = 0.0;  ///< energy changes caused by update_state() at fixed positions
+  double potential0 = 0.0;       ///< U at the start
+  double kinetic0 = 0.0;         ///< K at the start
+  double potential = 0.0;        ///< U now (intact terms only)
+  double kinetic = 0.0;          ///< K now
+  double drive_work = 0.0;       ///< work of the rigid drives, -sum f . dx over driven particles
+  double random_work = 0.0;      ///< work of the DPD random forces
+  double dissipated = 0.0;       ///< energy removed by the DPD dissipative forces (>= 0)
+  double drag_dissipated = 0.0;  ///< energy removed by the lab-frame drag (>= 0; 0 without drag)
+  double broken = 0.0;           ///< energy held by bonds when they broke (as reported by the hook)
+  double coefficient_work = 0.0; ///< energy changes caused by update_state() at fixed positions
   /// The velocity-Verlet's exact discrete work-energy identity uses the shadow kinetic energy
   /// K - sum dt^2 |f|^2 / (8 m); this is the change of that correction (small, O(dt^2)).
   double shadow = 0.0;
@@ -50,10 +50,10 @@ struct EnergyAudit {
 
 /// Options of the integrator.
 struct VerletOptions {
-  double time_step = 0.0;       ///< s; <= 0: safety * stable limit from the stiffest term
-  double safety = 0.25;         ///< fraction of the stable limit used (automatic time step)
-  int update_state_every = 0;   ///< call scene.update_state() every this many steps; 0: never
-  int check_every = 100;        ///< stiffness / finiteness checks every this many steps
+  double time_step = 0.0;     ///< s; <= 0: safety * stable limit from the stiffest term
+  double safety = 0.25;       ///< fraction of the stable limit used (automatic time step)
+  int update_state_every = 0; ///< call scene.update_state() every this many steps; 0: never
+  int check_every = 100;      ///< stiffness / finiteness checks every this many steps
   /// Lab-frame drag rate zeta (1/s): f_i = -zeta m_i v_i on free particles and on the free
   /// components of drives (a relaxation device for quasi-static runs, not Galilean invariant:
   /// its dissipation is tallied separately in the audit). 0: off.
@@ -101,9 +101,11 @@ class VelocityVerlet {
   long n_steps() const { return step_; }
   /// Time (s).
   double time() const { return time_; }
-  /// The audit, up to date after every step.
-  const EnergyAudit& audit() const { return audit_; }
-  /// |U jump - removed| summed over terms_changed() calls (mJ); zero if the hook reports exactly.
+  /// The audit, up to date after every step (the works are integrated every step; the state
+  /// functions U, K and the shadow term are evaluated here, on demand).
+  const EnergyAudit& audit() const;
+  /// |U jump - removed| summed over the terms_changed() calls made while the audit was up to date
+  /// (mJ); zero if the hook reports exactly.
   double removal_mismatch() const { return removal_mismatch_; }
   /// Force the drive exerts on its group now (mN); zero in the free components up to the
   /// group's inertia (it is minus the sum of the other forces on the group).
@@ -123,7 +125,9 @@ class VelocityVerlet {
 
  private:
   void drag_forces(const Positions& v);
-  void evaluate(double& potential);  // fc (particles.f), fd_, fr_, ftot_ at current x, v_pred_
+  void evaluate(double& potential);
+  void conservative_forces(); // particles.f from every term, no energies (marks the audit stale) //
+                              // fc (particles.f), fd_, fr_, ftot_ at current x, v_pred_
   void check_state();
   double shadow_term() const;
 
@@ -143,7 +147,8 @@ class VelocityVerlet {
   double removal_mismatch_ = 0.0;
   double shadow0_ = 0.0;
   std::string stiffest_;
-  EnergyAudit audit_;
+  mutable EnergyAudit audit_;
+  mutable bool stale_ = false; ///< U, K, shadow of audit_ not evaluated since the last change
   Positions x_start_;
   std::vector<Eigen::Vector3d> vel_, disp_; ///< per drive: current velocity and displacement
   std::vector<double> mass_;                ///< per drive: total mass
