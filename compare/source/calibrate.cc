@@ -86,7 +86,11 @@ CalibrationResult calibrate_to(const Case& c, const Table& target,
 
   auto sweep = [&](double k_a, double lm) {
     const Case cc = with_parameters(c, k_a, lm);
-    const CauchyBornMembrane cb(cc);
+    // The smallest window is exact too (tests/compare/test_cauchy_born_membrane.cc,
+    // IndependentOfPatchSize) and the smallest patch is the cheapest.
+    CauchyBornOptions o;
+    o.window_periods = 1;
+    const CauchyBornMembrane cb(cc, o);
     return case_membrane_table(cc, cb);
   };
   auto objective = [&](const std::vector<double>& p) {
