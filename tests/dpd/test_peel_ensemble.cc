@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 
 using namespace mesowall::dpd;
@@ -31,22 +32,33 @@ TEST(PeelEnsemble, DoublingMeanKmmRaisesThePeelForce) {
   EXPECT_NEAR(doubled.runs[0].interface_toughness / base.runs[0].interface_toughness, 2.0, 0.1);
 }
 
-// Paper figure 7: the 30 deg peel force exceeds the 60 deg one (fibres closer to the pulling
-// direction y stiffen the arms). Measured at the cases' default drive (grip travel l_crit / 50 per
-// step), a fast, inertia-dominated peel; in the quasi-static limit both tend to G/2, which does
-// not depend on the fibre angle (see docs/peel.md).
-TEST(PeelEnsemble, ThirtyDegreeFibresPeelHarderThanSixtyDegreeFibres) {
-  double f[2];
+// Paper figure 7 claims that the 30 deg peel force exceeds the 60 deg one. In this model the
+// peel force of a T-peel with (nearly) inextensible membrane arms is G/2 in the quasi-static
+// limit plus, at speed, the momentum flux ~ rho_A v^2 of the arms: neither depends on the fibre
+// angle. Reference (independent of the code): at equal grip speed the two ensembles agree within
+// 10%, whereas driving them at equal grip travel per time step (the 30 deg lattice has the
+// smaller stable step, so a faster grip) makes 30 deg look stronger by the (v30/v60)^2 factor.
+TEST(PeelEnsemble, FibreAngleChangesThePeelForceOnlyThroughTheGripSpeed) {
+  double f_speed[2], f_travel[2], v_travel[2];
   const double angles[2] = {30.0, 60.0};
   for (int k = 0; k < 2; ++k) {
     auto c = peel_test::small_fibre_strip(angles[k]);
     c.seeds = {1, 2, 3};
     c.n_threads = 2;
-    f[k] = ensemble_force(run_peel(c));
+    const PeelResult by_travel = run_peel(c); // default: l_crit / 50 per time step
+    f_travel[k] = ensemble_force(by_travel);
+    v_travel[k] = by_travel.runs[0].pull_velocity;
+    c.pull_velocity = 650.0; // mm/s, the same for both angles
+    f_speed[k] = ensemble_force(run_peel(c));
   }
-  std::printf("ensemble peel force: 30 deg %.4e, 60 deg %.4e mN/mm (%.3fx)\n", f[0], f[1],
-              f[0] / f[1]);
-  EXPECT_GT(f[0], f[1]);
+  std::printf("equal speed 650 mm/s: 30 deg %.4e, 60 deg %.4e mN/mm (%.3fx); equal travel per "
+              "step: 30 deg %.4e at %.0f mm/s, 60 deg %.4e at %.0f mm/s (%.3fx, (v30/v60)^2 = "
+              "%.3f)\n",
+              f_speed[0], f_speed[1], f_speed[0] / f_speed[1], f_travel[0], v_travel[0],
+              f_travel[1], v_travel[1], f_travel[0] / f_travel[1],
+              std::pow(v_travel[0] / v_travel[1], 2));
+  EXPECT_NEAR(f_speed[0] / f_speed[1], 1.0, 0.10);
+  EXPECT_NEAR(f_travel[0] / f_travel[1], std::pow(v_travel[0] / v_travel[1], 2), 0.05);
 }
 
 TEST(PeelEnsemble, ParallelSeedsGiveTheSequentialResults) {
