@@ -29,7 +29,7 @@ namespace {
 using Dim = QuantityPattern::Dimension;
 constexpr double big = 1e300;
 
-std::string trim(const std::string &s) {
+std::string trim(const std::string& s) {
   const auto b = s.find_first_not_of(" \t\r\n");
   if (b == std::string::npos)
     return "";
@@ -38,18 +38,17 @@ std::string trim(const std::string &s) {
 }
 
 std::string lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(),
-                 [](unsigned char ch) { return std::tolower(ch); });
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char ch) { return std::tolower(ch); });
   return s;
 }
 
 /// Where a value came from, for the messages.
 struct Where {
-  const std::string &file;
+  const std::string& file;
   int line;
-  const std::string &entry;
-  const std::string &value;
-  [[noreturn]] void fail(const std::string &what) const {
+  const std::string& entry;
+  const std::string& value;
+  [[noreturn]] void fail(const std::string& what) const {
     throw CaseError(file, line, entry, what, value);
   }
 };
@@ -60,16 +59,15 @@ struct Entry {
   std::string name;
   std::string default_value;
   std::string doc;
-  std::function<void(const Where &, PeelCase &)> apply;
+  std::function<void(const Where&, PeelCase&)> apply;
 };
 
 /// A quantity in [min, max] (min excluded if !incl); keyword "default" leaves
 /// the config value.
-std::function<void(const Where &, PeelCase &)>
-quantity(Dim d, double min, double max, bool incl,
-         std::function<double &(PeelCase &)> target,
-         bool allow_default = false) {
-  return [=](const Where &w, PeelCase &c) {
+std::function<void(const Where&, PeelCase&)> quantity(Dim d, double min, double max, bool incl,
+                                                      std::function<double&(PeelCase&)> target,
+                                                      bool allow_default = false) {
+  return [=](const Where& w, PeelCase& c) {
     if (allow_default && lower(trim(w.value)) == "default")
       return;
     const QuantityPattern p(d, min, max, incl);
@@ -80,24 +78,22 @@ quantity(Dim d, double min, double max, bool incl,
   };
 }
 
-std::function<void(const Where &, PeelCase &)>
-integer(long min, long max, std::function<void(PeelCase &, long)> set) {
-  return [=](const Where &w, PeelCase &c) {
+std::function<void(const Where&, PeelCase&)> integer(long min, long max,
+                                                     std::function<void(PeelCase&, long)> set) {
+  return [=](const Where& w, PeelCase& c) {
     const std::string s = trim(w.value);
-    char *end = nullptr;
+    char* end = nullptr;
     const long v = std::strtol(s.c_str(), &end, 10);
     if (s.empty() || *end != '\0')
       w.fail("not an integer");
     if (v < min || v > max)
-      w.fail("must lie in [" + std::to_string(min) + ", " +
-             std::to_string(max) + "]");
+      w.fail("must lie in [" + std::to_string(min) + ", " + std::to_string(max) + "]");
     set(c, v);
   };
 }
 
-std::function<void(const Where &, PeelCase &)>
-boolean(std::function<bool &(PeelCase &)> target) {
-  return [=](const Where &w, PeelCase &c) {
+std::function<void(const Where&, PeelCase&)> boolean(std::function<bool&(PeelCase&)> target) {
+  return [=](const Where& w, PeelCase& c) {
     const std::string s = lower(trim(w.value));
     if (s == "true" || s == "yes" || s == "on")
       target(c) = true;
@@ -108,234 +104,177 @@ boolean(std::function<bool &(PeelCase &)> target) {
   };
 }
 
-std::function<void(const Where &, PeelCase &)>
-text(std::function<std::string &(PeelCase &)> target, bool nonempty) {
-  return [=](const Where &w, PeelCase &c) {
+std::function<void(const Where&, PeelCase&)> text(std::function<std::string&(PeelCase&)> target,
+                                                  bool nonempty) {
+  return [=](const Where& w, PeelCase& c) {
     if (nonempty && trim(w.value).empty())
       w.fail("must not be empty");
     target(c) = trim(w.value);
   };
 }
 
-const std::vector<Entry> &entries() {
+const std::vector<Entry>& entries() {
   using C = PeelCase;
-  static const std::vector<Entry> t =
-      {
-          {"", "name", "peel", "output folder name",
-           [](const Where &w, C &c) {
-             const std::string s = trim(w.value);
-             if (s.empty() || s.find_first_of("/\\ \t") != std::string::npos)
-               w.fail("must be a non-empty name without spaces or slashes");
-             c.name = s;
-           }},
-          {"", "description", "", "one line for the report",
-           text([](C &c) -> std::string & { return c.description; }, false)},
-          {"", "figures", "fig7",
-           "comparison groups, comma separated (variants of one figure are "
-           "plotted together)",
-           [](const Where &w, C &c) {
-             c.figures.clear();
-             std::stringstream in(w.value);
-             std::string item;
-             while (std::getline(in, item, ',')) {
-               const std::string s = trim(item);
-               if (s.empty() || s.find_first_of("/\\ \t") != std::string::npos)
-                 w.fail("figure names are non-empty words without slashes");
-               c.figures.push_back(s);
-             }
-             if (c.figures.empty())
-               w.fail("needs at least one figure name");
-           }},
-          {"", "label", "", "variant name in the figure's legend",
-           text([](C &c) -> std::string & { return c.label; }, true)},
-          // geometry
-          {"geometry", "width", "10 mm", "x extent of each layer",
-           quantity(Dim::length, 0, big, false,
-                    [](C &c) -> double & { return c.config.width; })},
-          {"geometry", "length", "10 mm", "y extent (pulling direction)",
-           quantity(Dim::length, 0, big, false,
-                    [](C &c) -> double & { return c.config.length; })},
-          {"geometry", "thickness", "0.5 mm",
-           "H of the two-layer wall (each layer H/2)",
-           quantity(Dim::length, 0, big, false,
-                    [](C &c) -> double & { return c.config.thickness; })},
-          {"geometry", "l0", "0.206 mm", "requested matrix edge length",
-           quantity(Dim::length, 0, big, false,
-                    [](C &c) -> double & { return c.config.l0; })},
-          {"geometry", "refinement", "0", "each level halves l0",
-           integer(0, 4,
-                   [](C &c, long v) {
-                     c.config.refinement = static_cast<int>(v);
-                   })},
-          {"geometry", "precrack length", "0.25 mm",
-           "unbonded length at the pulled edge (snapped to a row); folded: gap "
-           "2 a0 + H/2",
-           quantity(Dim::length, 0, big, true,
-                    [](C &c) -> double & { return c.config.precrack_length; })},
-          {"geometry", "fold precrack", "true",
-           "start with the unbonded flaps folded into a T",
-           boolean([](C &c) -> bool & { return c.config.fold_precrack; })},
-          // material
-          {"material", "mu0", "7.64 kPa",
-           "matrix shear modulus (neo_hookean matrix)",
-           quantity(Dim::pressure, 0, big, false,
-                    [](C &c) -> double & { return c.config.matrix.mu0; })},
-          {"material", "fibres", "two_fibre", "two_fibre | none",
-           [](const Where &w, C &c) {
-             const std::string s = lower(trim(w.value));
-             if (s == "two_fibre")
-               c.config.fibres.layout = dpd::FibreConfig::Layout::two_fibre;
-             else if (s == "none")
-               c.config.fibres.layout = dpd::FibreConfig::Layout::none;
-             else
-               w.fail("must be two_fibre or none");
-           }},
-          {"material", "alpha", "30 deg",
-           "fibre angle from the pulling direction (y)",
-           quantity(
-               Dim::angle, 0, 90, true,
-               [](C &c) -> double & { return c.config.fibres.alpha_deg; })},
-          {"material", "k1", "996.6 kPa", "fibre k1",
-           quantity(
-               Dim::pressure, 0, big, true,
-               [](C &c) -> double & { return c.config.fibres.diagonal.k1; })},
-          {"material", "k2", "524.6", "fibre k2 (dimensionless)",
-           quantity(
-               Dim::none, 0, big, true,
-               [](C &c) -> double & { return c.config.fibres.diagonal.k2; })},
-          {"material", "k_mf", "0.1 N/m", "fibre-matrix binding stiffness",
-           quantity(Dim::stiffness, 0, big, true,
-                    [](C &c) -> double & { return c.config.fibres.k_mf; })},
-          // interface
-          {"interface", "k_mm mean", "0.005 N/m",
-           "mean inter-layer bond stiffness",
-           quantity(Dim::stiffness, 0, big, false,
-                    [](C &c) -> double & { return c.config.k_mm_mean; })},
-          {"interface", "k_mm sd", "0.0005 N/m", "its standard deviation",
-           quantity(Dim::stiffness, 0, big, true,
-                    [](C &c) -> double & { return c.config.k_mm_sd; })},
-          {"interface", "l_crit mean", "0.01 mm", "mean critical extension",
-           quantity(Dim::length, 0, big, false,
-                    [](C &c) -> double & { return c.config.l_crit_mean; })},
-          {"interface", "l_crit sd", "0.0025 mm", "its standard deviation",
-           quantity(Dim::length, 0, big, true,
-                    [](C &c) -> double & { return c.config.l_crit_sd; })},
-          {"interface", "truncation", "resample",
-           "draws <= 0: resample (normal truncated at zero) | clamp (to 1e-3 "
-           "of the mean)",
-           [](const Where &w, C &c) {
-             const std::string s = lower(trim(w.value));
-             if (s == "resample")
-               c.config.truncation = dpd::PeelConfig::Truncation::resample;
-             else if (s == "clamp")
-               c.config.truncation = dpd::PeelConfig::Truncation::clamp;
-             else
-               w.fail("must be resample or clamp");
-           }},
-          // drive
-          {"drive", "travel per step", "default",
-           "grip travel per time step; default l_crit mean / 50",
-           quantity(
-               Dim::length, 0, big, false,
-               [](C &c) -> double & { return c.config.travel_per_step; },
-               true)},
-          {"drive", "pull velocity", "default",
-           "grip speed in mm/s (overrides travel per step)",
-           quantity(
-               Dim::none, 0, big, false,
-               [](C &c) -> double & { return c.config.pull_velocity; }, true)},
-          {"drive", "drag factor", "2",
-           "lab-frame drag rate in units of c_t / length",
-           quantity(Dim::none, 0, big, true,
-                    [](C &c) -> double & { return c.config.drag_factor; })},
-          {"drive", "grip drag factor", "2",
-           "drag on the grips' free y motion, units of c_t / length",
-           quantity(Dim::none, 0, big, true,
-                    [](C &c) -> double & {
-                      return c.config.grip_drag_factor;
-                    })},
-          {"drive", "release travel", "0.2 mm",
-           "grip travel after the last bond broke",
-           quantity(Dim::length, 0, big, true,
-                    [](C &c) -> double & { return c.config.release_travel; })},
-          {"drive", "end displacement", "default",
-           "grip travel at which to stop; default: full release",
-           quantity(
-               Dim::length, 0, big, false,
-               [](C &c) -> double & { return c.config.end_displacement; },
-               true)},
-          {"drive", "time step safety", "0.3",
-           "fraction of the stable step 2 sqrt(m / k_max)",
-           quantity(Dim::none, 0, 1, false,
-                    [](C &c) -> double & {
-                      return c.config.time_step_safety;
-                    })},
-          {"drive", "max steps", "2000000",
-           "hard limit on the number of time steps",
-           integer(1, 1000000000L,
-                   [](C &c, long v) { c.config.max_steps = v; })},
-          {"drive", "gamma fraction", "0.1",
-           "DPD gamma as a damping fraction per step at the stiff end",
-           quantity(
-               Dim::
-                   none,
-               0, 1,
-               true, [](C &c) -> double & { return c.config.gamma_fraction; })},
-          {"drive", "temperature", "0",
-           "DPD random-force energy kBT in mJ (0: none)",
-           quantity(Dim::none, 0, big, true,
-                    [](C &c) -> double & { return c.config.temperature_kBT; })},
-          // ensemble
-          {
-              "ensemble", "seeds", "1, 2, 3, 4, 5",
-              "one run per seed (bond draws and noise)",
-              [](const Where &w, C &c) {
-                std::vector<std::uint64_t> seeds;
-                std::stringstream in(w.value);
-                std::string item;
-                while (std::getline(in, item, ',')) {
-                  const std::string s = trim(item);
-                  char *end = nullptr;
-                  const unsigned long long v =
-                      std::strtoull(s.c_str(), &end, 10);
-                  if (s.empty() || *end != '\0' || s[0] == '-')
-                    w.fail("seed '" + s + "' is not a non-negative integer");
-                  if (std::find(seeds.begin(), seeds.end(), v) != seeds.end())
-                    w.fail("seed " + s + " appears twice");
-                  seeds.push_back(v);
-                }
-                if (seeds.empty())
-                  w.fail("needs at least one seed");
-                c.config.seeds = seeds;
-              }},
-          {"ensemble", "threads", "2",
-           "seeds run in parallel on this many threads",
-           integer(
-               1, 64,
-               [](C &c, long v) { c.config.n_threads = static_cast<int>(v); })},
-          {"ensemble", "output rows", "400", "rows of each peel CSV",
-           integer(2, 100000,
-                   [](C &c, long v) {
-                     c.config.n_output_rows = static_cast<int>(v);
-                   })},
-          {"ensemble", "snapshots", "8",
-           "VTU / positions snapshots of the first seed (0: none)",
-           integer(0, 1000,
-                   [](C &c, long v) {
-                     c.config.n_snapshots = static_cast<int>(v);
-                   })},
-      };
+  static const std::vector<Entry> t = {
+      {"", "name", "peel", "output folder name",
+       [](const Where& w, C& c) {
+         const std::string s = trim(w.value);
+         if (s.empty() || s.find_first_of("/\\ \t") != std::string::npos)
+           w.fail("must be a non-empty name without spaces or slashes");
+         c.name = s;
+       }},
+      {"", "description", "", "one line for the report",
+       text([](C& c) -> std::string& { return c.description; }, false)},
+      {"", "figures", "fig7",
+       "comparison groups, comma separated (variants of one figure are "
+       "plotted together)",
+       [](const Where& w, C& c) {
+         c.figures.clear();
+         std::stringstream in(w.value);
+         std::string item;
+         while (std::getline(in, item, ',')) {
+           const std::string s = trim(item);
+           if (s.empty() || s.find_first_of("/\\ \t") != std::string::npos)
+             w.fail("figure names are non-empty words without slashes");
+           c.figures.push_back(s);
+         }
+         if (c.figures.empty())
+           w.fail("needs at least one figure name");
+       }},
+      {"", "label", "", "variant name in the figure's legend",
+       text([](C& c) -> std::string& { return c.label; }, true)},
+      // geometry
+      {"geometry", "width", "10 mm", "x extent of each layer",
+       quantity(Dim::length, 0, big, false, [](C& c) -> double& { return c.config.width; })},
+      {"geometry", "length", "10 mm", "y extent (pulling direction)",
+       quantity(Dim::length, 0, big, false, [](C& c) -> double& { return c.config.length; })},
+      {"geometry", "thickness", "0.5 mm", "H of the two-layer wall (each layer H/2)",
+       quantity(Dim::length, 0, big, false, [](C& c) -> double& { return c.config.thickness; })},
+      {"geometry", "l0", "0.206 mm", "requested matrix edge length",
+       quantity(Dim::length, 0, big, false, [](C& c) -> double& { return c.config.l0; })},
+      {"geometry", "refinement", "0", "each level halves l0",
+       integer(0, 4, [](C& c, long v) { c.config.refinement = static_cast<int>(v); })},
+      {"geometry", "precrack length", "0.25 mm",
+       "unbonded length at the pulled edge (snapped to a row); folded: gap "
+       "2 a0 + H/2",
+       quantity(Dim::length, 0, big, true,
+                [](C& c) -> double& { return c.config.precrack_length; })},
+      {"geometry", "fold precrack", "true", "start with the unbonded flaps folded into a T",
+       boolean([](C& c) -> bool& { return c.config.fold_precrack; })},
+      // material
+      {"material", "mu0", "7.64 kPa", "matrix shear modulus (neo_hookean matrix)",
+       quantity(Dim::pressure, 0, big, false, [](C& c) -> double& { return c.config.matrix.mu0; })},
+      {"material", "fibres", "two_fibre", "two_fibre | none",
+       [](const Where& w, C& c) {
+         const std::string s = lower(trim(w.value));
+         if (s == "two_fibre")
+           c.config.fibres.layout = dpd::FibreConfig::Layout::two_fibre;
+         else if (s == "none")
+           c.config.fibres.layout = dpd::FibreConfig::Layout::none;
+         else
+           w.fail("must be two_fibre or none");
+       }},
+      {"material", "alpha", "30 deg", "fibre angle from the pulling direction (y)",
+       quantity(Dim::angle, 0, 90, true,
+                [](C& c) -> double& { return c.config.fibres.alpha_deg; })},
+      {"material", "k1", "996.6 kPa", "fibre k1",
+       quantity(Dim::pressure, 0, big, true,
+                [](C& c) -> double& { return c.config.fibres.diagonal.k1; })},
+      {"material", "k2", "524.6", "fibre k2 (dimensionless)",
+       quantity(Dim::none, 0, big, true,
+                [](C& c) -> double& { return c.config.fibres.diagonal.k2; })},
+      {"material", "k_mf", "0.1 N/m", "fibre-matrix binding stiffness",
+       quantity(Dim::stiffness, 0, big, true,
+                [](C& c) -> double& { return c.config.fibres.k_mf; })},
+      // interface
+      {"interface", "k_mm mean", "0.005 N/m", "mean inter-layer bond stiffness",
+       quantity(Dim::stiffness, 0, big, false, [](C& c) -> double& { return c.config.k_mm_mean; })},
+      {"interface", "k_mm sd", "0.0005 N/m", "its standard deviation",
+       quantity(Dim::stiffness, 0, big, true, [](C& c) -> double& { return c.config.k_mm_sd; })},
+      {"interface", "l_crit mean", "0.01 mm", "mean critical extension",
+       quantity(Dim::length, 0, big, false, [](C& c) -> double& { return c.config.l_crit_mean; })},
+      {"interface", "l_crit sd", "0.0025 mm", "its standard deviation",
+       quantity(Dim::length, 0, big, true, [](C& c) -> double& { return c.config.l_crit_sd; })},
+      {"interface", "truncation", "resample",
+       "draws <= 0: resample (normal truncated at zero) | clamp (to 1e-3 "
+       "of the mean)",
+       [](const Where& w, C& c) {
+         const std::string s = lower(trim(w.value));
+         if (s == "resample")
+           c.config.truncation = dpd::PeelConfig::Truncation::resample;
+         else if (s == "clamp")
+           c.config.truncation = dpd::PeelConfig::Truncation::clamp;
+         else
+           w.fail("must be resample or clamp");
+       }},
+      // drive
+      {"drive", "travel per step", "default", "grip travel per time step; default l_crit mean / 50",
+       quantity(
+           Dim::length, 0, big, false, [](C& c) -> double& { return c.config.travel_per_step; },
+           true)},
+      {"drive", "pull velocity", "default", "grip speed in mm/s (overrides travel per step)",
+       quantity(
+           Dim::none, 0, big, false, [](C& c) -> double& { return c.config.pull_velocity; }, true)},
+      {"drive", "drag factor", "2", "lab-frame drag rate in units of c_t / length",
+       quantity(Dim::none, 0, big, true, [](C& c) -> double& { return c.config.drag_factor; })},
+      {"drive", "grip drag factor", "2", "drag on the grips' free y motion, units of c_t / length",
+       quantity(Dim::none, 0, big, true,
+                [](C& c) -> double& { return c.config.grip_drag_factor; })},
+      {"drive", "release travel", "0.2 mm", "grip travel after the last bond broke",
+       quantity(Dim::length, 0, big, true,
+                [](C& c) -> double& { return c.config.release_travel; })},
+      {"drive", "end displacement", "default",
+       "grip travel at which to stop; default: full release",
+       quantity(
+           Dim::length, 0, big, false, [](C& c) -> double& { return c.config.end_displacement; },
+           true)},
+      {"drive", "time step safety", "0.3", "fraction of the stable step 2 sqrt(m / k_max)",
+       quantity(Dim::none, 0, 1, false, [](C& c) -> double& { return c.config.time_step_safety; })},
+      {"drive", "max steps", "2000000", "hard limit on the number of time steps",
+       integer(1, 1000000000L, [](C& c, long v) { c.config.max_steps = v; })},
+      {"drive", "gamma fraction", "0.1",
+       "DPD gamma as a damping fraction per step at the stiff end",
+       quantity(Dim::none, 0, 1, true, [](C& c) -> double& { return c.config.gamma_fraction; })},
+      {"drive", "temperature", "0", "DPD random-force energy kBT in mJ (0: none)",
+       quantity(Dim::none, 0, big, true, [](C& c) -> double& { return c.config.temperature_kBT; })},
+      // ensemble
+      {"ensemble", "seeds", "1, 2, 3, 4, 5", "one run per seed (bond draws and noise)",
+       [](const Where& w, C& c) {
+         std::vector<std::uint64_t> seeds;
+         std::stringstream in(w.value);
+         std::string item;
+         while (std::getline(in, item, ',')) {
+           const std::string s = trim(item);
+           char* end = nullptr;
+           const unsigned long long v = std::strtoull(s.c_str(), &end, 10);
+           if (s.empty() || *end != '\0' || s[0] == '-')
+             w.fail("seed '" + s + "' is not a non-negative integer");
+           if (std::find(seeds.begin(), seeds.end(), v) != seeds.end())
+             w.fail("seed " + s + " appears twice");
+           seeds.push_back(v);
+         }
+         if (seeds.empty())
+           w.fail("needs at least one seed");
+         c.config.seeds = seeds;
+       }},
+      {"ensemble", "threads", "2", "seeds run in parallel on this many threads",
+       integer(1, 64, [](C& c, long v) { c.config.n_threads = static_cast<int>(v); })},
+      {"ensemble", "output rows", "400", "rows of each peel CSV",
+       integer(2, 100000, [](C& c, long v) { c.config.n_output_rows = static_cast<int>(v); })},
+      {"ensemble", "snapshots", "8", "VTU / positions snapshots of the first seed (0: none)",
+       integer(0, 1000, [](C& c, long v) { c.config.n_snapshots = static_cast<int>(v); })},
+  };
   return t;
 }
 
-const Entry *find_entry(const std::string &section, const std::string &name) {
-  for (const auto &e : entries())
+const Entry* find_entry(const std::string& section, const std::string& name) {
+  for (const auto& e : entries())
     if (e.section == section && e.name == name)
       return &e;
   return nullptr;
 }
 
-std::string qualified(const std::string &section, const std::string &name) {
+std::string qualified(const std::string& section, const std::string& name) {
   return section.empty() ? name : section + "/" + name;
 }
 
@@ -355,18 +294,16 @@ std::string fmt(double x, int precision = 4) {
 
 } // namespace
 
-bool is_peel_case_file(const std::string &path) {
+bool is_peel_case_file(const std::string& path) {
   const fs::path p(path);
-  return p.extension() == ".prm" &&
-         p.filename().string().rfind("peel_", 0) == 0;
+  return p.extension() == ".prm" && p.filename().string().rfind("peel_", 0) == 0;
 }
 
-PeelCase parse_peel_case_string(const std::string &text_in,
-                                const std::string &file) {
+PeelCase parse_peel_case_string(const std::string& text_in, const std::string& file) {
   PeelCase c = defaults();
   c.file = file;
   std::set<std::string> sections;
-  for (const auto &e : entries())
+  for (const auto& e : entries())
     if (!e.section.empty())
       sections.insert(e.section);
   std::set<std::string> seen;
@@ -385,12 +322,11 @@ PeelCase parse_peel_case_string(const std::string &text_in,
     line = trim(line);
     if (line.empty())
       continue;
-    if (line.rfind("subsection", 0) == 0 &&
-        (line.size() == 10 || std::isspace(line[10]))) {
+    if (line.rfind("subsection", 0) == 0 && (line.size() == 10 || std::isspace(line[10]))) {
       const std::string name = trim(line.substr(10));
       if (!section.empty())
-        throw CaseError(file, line_no, section,
-                        "nested subsection (peel cases have one level)", name);
+        throw CaseError(file, line_no, section, "nested subsection (peel cases have one level)",
+                        name);
       if (!sections.count(name))
         throw CaseError(file, line_no, name,
                         "unknown subsection (geometry, material, interface, "
@@ -402,25 +338,21 @@ PeelCase parse_peel_case_string(const std::string &text_in,
     }
     if (line == "end") {
       if (section.empty())
-        throw CaseError(file, line_no, "end",
-                        "'end' without an open subsection", line);
+        throw CaseError(file, line_no, "end", "'end' without an open subsection", line);
       section.clear();
       continue;
     }
     if (line.rfind("set", 0) != 0 || line.size() < 4 || !std::isspace(line[3]))
-      throw CaseError(
-          file, line_no, qualified(section, "?"),
-          "expected 'set <entry> = <value>', 'subsection <name>' or 'end'",
-          line);
+      throw CaseError(file, line_no, qualified(section, "?"),
+                      "expected 'set <entry> = <value>', 'subsection <name>' or 'end'", line);
     const std::string rest = trim(line.substr(3));
     const auto eq = rest.find('=');
     if (eq == std::string::npos)
-      throw CaseError(file, line_no, qualified(section, rest),
-                      "missing '=' and value", "");
+      throw CaseError(file, line_no, qualified(section, rest), "missing '=' and value", "");
     const std::string name = trim(rest.substr(0, eq));
     const std::string value = trim(rest.substr(eq + 1));
     const std::string q = qualified(section, name);
-    const Entry *e = find_entry(section, name);
+    const Entry* e = find_entry(section, name);
     if (!e)
       throw CaseError(file, line_no, q, "unknown entry", value);
     if (!seen.insert(q).second)
@@ -430,16 +362,13 @@ PeelCase parse_peel_case_string(const std::string &text_in,
     has_name = has_name || q == "name";
   }
   if (!section.empty())
-    throw CaseError(file, section_line, section,
-                    "subsection not closed by 'end'", section);
+    throw CaseError(file, section_line, section, "subsection not closed by 'end'", section);
   if (!has_name)
-    throw CaseError(file, 0, "name",
-                    "missing (every peel case names its output folder)", "");
+    throw CaseError(file, 0, "name", "missing (every peel case names its output folder)", "");
   if (!has_label)
-    throw CaseError(file, 0, "label",
-                    "missing (the variant's name in the figure legend)", "");
+    throw CaseError(file, 0, "label", "missing (the variant's name in the figure legend)", "");
   // consistency of the whole file
-  auto where_of = [&](const std::string &entry) {
+  auto where_of = [&](const std::string& entry) {
     // line of an entry for the messages: scan again (files are small)
     std::istringstream again(text_in);
     std::string l, sec;
@@ -459,22 +388,18 @@ PeelCase parse_peel_case_string(const std::string &text_in,
     }
     return 0;
   };
-  const auto &pc = c.config;
+  const auto& pc = c.config;
   if (pc.precrack_length >= pc.length)
-    throw CaseError(
-        file, where_of("geometry/precrack length"), "geometry/precrack length",
-        "must be shorter than the strip length " + fmt(pc.length) + " mm",
-        fmt(pc.precrack_length));
+    throw CaseError(file, where_of("geometry/precrack length"), "geometry/precrack length",
+                    "must be shorter than the strip length " + fmt(pc.length) + " mm",
+                    fmt(pc.precrack_length));
   if (pc.l0 > 0.5 * std::min(pc.width, pc.length))
-    throw CaseError(
-        file, where_of("geometry/l0"), "geometry/l0",
-        "too coarse: needs at least two edges across width and length",
-        fmt(pc.l0));
+    throw CaseError(file, where_of("geometry/l0"), "geometry/l0",
+                    "too coarse: needs at least two edges across width and length", fmt(pc.l0));
   if (pc.l_crit_sd > 0.0 && pc.l_crit_mean / pc.l_crit_sd < 0.2)
-    throw CaseError(
-        file, where_of("interface/l_crit sd"), "interface/l_crit sd",
-        "more than 5 times the mean: the truncated normal is mostly resampling",
-        fmt(pc.l_crit_sd));
+    throw CaseError(file, where_of("interface/l_crit sd"), "interface/l_crit sd",
+                    "more than 5 times the mean: the truncated normal is mostly resampling",
+                    fmt(pc.l_crit_sd));
   if (pc.k_mm_sd > 0.0 && pc.k_mm_mean / pc.k_mm_sd < 0.2)
     throw CaseError(file, where_of("interface/k_mm sd"), "interface/k_mm sd",
                     "more than 5 times the mean", fmt(pc.k_mm_sd));
@@ -484,7 +409,7 @@ PeelCase parse_peel_case_string(const std::string &text_in,
   return c;
 }
 
-PeelCase parse_peel_case_file(const std::string &path) {
+PeelCase parse_peel_case_file(const std::string& path) {
   std::ifstream in(path);
   if (!in)
     throw CaseError(path, 0, "-", "cannot open the file", path);
@@ -498,7 +423,7 @@ std::string peel_case_template() {
   o << "# peel case (delamination, paper figures 6-8, table 4); units as "
        "written or SPEC §1\n";
   std::string section;
-  for (const auto &e : entries()) {
+  for (const auto& e : entries()) {
     if (e.section != section) {
       if (!section.empty())
         o << "end\n";
@@ -507,35 +432,33 @@ std::string peel_case_template() {
       section = e.section;
     }
     o << (section.empty() ? "" : "  ") << "set " << e.name << " = "
-      << (e.default_value.empty() ? "-" : e.default_value) << "   # " << e.doc
-      << "\n";
+      << (e.default_value.empty() ? "-" : e.default_value) << "   # " << e.doc << "\n";
   }
   if (!section.empty())
     o << "end\n";
   return o.str();
 }
 
-std::vector<PeelCase> all_peel_cases(const std::string &dir) {
+std::vector<PeelCase> all_peel_cases(const std::string& dir) {
   std::vector<fs::path> files;
   if (fs::is_directory(dir))
-    for (const auto &f : fs::directory_iterator(dir))
+    for (const auto& f : fs::directory_iterator(dir))
       if (is_peel_case_file(f.path().string()))
         files.push_back(f.path());
   std::sort(files.begin(), files.end());
   std::vector<PeelCase> out;
-  for (const auto &f : files)
+  for (const auto& f : files)
     out.push_back(parse_peel_case_file(f.string()));
   return out;
 }
 
-double steady_peel_force(const mesowall::Table &table) {
+double steady_peel_force(const mesowall::Table& table) {
   const auto a = table.column("delamination_length_mm");
   if (a.empty())
     throw std::runtime_error("steady_peel_force: empty table");
   const double lo = *std::min_element(a.begin(), a.end());
   const double hi = *std::max_element(a.begin(), a.end());
-  return dpd::mean_peel_force(table, lo + 0.2 * (hi - lo),
-                              lo + 0.8 * (hi - lo));
+  return dpd::mean_peel_force(table, lo + 0.2 * (hi - lo), lo + 0.8 * (hi - lo));
 }
 
 namespace {
@@ -543,7 +466,7 @@ namespace {
 /// compare/plots/plot_peel.py, looked up like report.cc's plot_all.py.
 fs::path find_plot_script() {
   std::vector<fs::path> candidates;
-  if (const char *env = std::getenv("MESOWALL_PLOTS"))
+  if (const char* env = std::getenv("MESOWALL_PLOTS"))
     candidates.emplace_back(env);
   for (fs::path p = fs::current_path();; p = p.parent_path()) {
     candidates.push_back(p / "compare" / "plots");
@@ -554,34 +477,30 @@ fs::path find_plot_script() {
   const ssize_t n = readlink("/proc/self/exe", exe, sizeof(exe) - 1);
   if (n > 0) {
     exe[n] = '\0';
-    for (fs::path p = fs::path(exe).parent_path(); p != p.parent_path();
-         p = p.parent_path())
+    for (fs::path p = fs::path(exe).parent_path(); p != p.parent_path(); p = p.parent_path())
       candidates.push_back(p / "compare" / "plots");
   }
-  candidates.push_back(fs::path(__FILE__).parent_path().parent_path() /
-                       "plots");
-  for (const auto &c : candidates)
+  candidates.push_back(fs::path(__FILE__).parent_path().parent_path() / "plots");
+  for (const auto& c : candidates)
     if (fs::exists(c / "plot_peel.py"))
       return c / "plot_peel.py";
   return {};
 }
 
-int run_plot_script(const std::vector<std::string> &args,
-                    const std::string &log) {
+int run_plot_script(const std::vector<std::string>& args, const std::string& log) {
   const fs::path script = find_plot_script();
   if (script.empty())
     return -1;
-  const std::string python =
-      fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+  const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
   std::string cmd = python + " '" + script.string() + "'";
-  for (const auto &a : args)
+  for (const auto& a : args)
     cmd += " '" + a + "'";
   cmd += " > '" + log + "' 2>&1";
   return std::system(cmd.c_str());
 }
 
 /// Minimal reader of the flat numbers of our own summary.json ("key": number).
-std::map<std::string, double> read_numbers(const std::string &path) {
+std::map<std::string, double> read_numbers(const std::string& path) {
   std::map<std::string, double> m;
   std::ifstream in(path);
   std::string l;
@@ -594,7 +513,7 @@ std::map<std::string, double> read_numbers(const std::string &path) {
     if (k1 == std::string::npos || colon == std::string::npos)
       continue;
     const std::string v = trim(l.substr(colon + 1));
-    char *end = nullptr;
+    char* end = nullptr;
     const double x = std::strtod(v.c_str(), &end);
     if (end != v.c_str())
       m[l.substr(k0 + 1, k1 - k0 - 1)] = x;
@@ -604,7 +523,7 @@ std::map<std::string, double> read_numbers(const std::string &path) {
 
 } // namespace
 
-PeelCaseRun run_peel_case(const PeelCase &c, const PeelCaseOptions &o) {
+PeelCaseRun run_peel_case(const PeelCase& c, const PeelCaseOptions& o) {
   PeelCaseRun out;
   dpd::PeelConfig cfg = c.config;
   if (o.quick) {
@@ -615,24 +534,23 @@ PeelCaseRun run_peel_case(const PeelCase &c, const PeelCaseOptions &o) {
   fs::create_directories(dir / "snapshots");
   out.output_dir = dir.string();
   if (o.progress)
-    o.progress("peel " + c.name + ": " + std::to_string(cfg.seeds.size()) +
-               " seeds on " + std::to_string(cfg.n_threads) + " threads");
+    o.progress("peel " + c.name + ": " + std::to_string(cfg.seeds.size()) + " seeds on " +
+               std::to_string(cfg.n_threads) + " threads");
   dpd::PeelRunOptions ro;
   ro.output_dir = dir.string();
   ro.snapshot_dir = (dir / "snapshots").string();
   ro.snapshot_seed = cfg.seeds.empty() ? 0 : cfg.seeds.front();
   out.result = dpd::run_peel(cfg, ro);
-  const auto &runs = out.result.runs;
+  const auto& runs = out.result.runs;
   out.result.mean.write_csv((dir / "peel.csv").string());
   // steady forces per seed and of the mean, energy-balance value, audit
   std::vector<double> f;
   double g = 0.0;
-  for (const auto &r : runs) {
+  for (const auto& r : runs) {
     f.push_back(steady_peel_force(r.table));
     g += r.interface_toughness / runs.size();
-    out.max_audit_error =
-        std::max(out.max_audit_error, std::abs(r.audit.residual()) /
-                                          std::max(1e-300, r.audit.drive_work));
+    out.max_audit_error = std::max(out.max_audit_error, std::abs(r.audit.residual()) /
+                                                            std::max(1e-300, r.audit.drive_work));
   }
   out.steady_force = steady_peel_force(out.result.mean);
   double var = 0.0, fm = 0.0;
@@ -647,7 +565,7 @@ PeelCaseRun run_peel_case(const PeelCase &c, const PeelCaseOptions &o) {
   j.begin_object();
   j.key("case").value(c.name);
   j.key("figures").begin_array();
-  for (const auto &fg : c.figures)
+  for (const auto& fg : c.figures)
     j.value(fg);
   j.end_array();
   j.key("label").value(c.label);
@@ -672,10 +590,11 @@ PeelCaseRun run_peel_case(const PeelCase &c, const PeelCaseOptions &o) {
   }
   j.key("runs").begin_array();
   for (std::size_t k = 0; k < runs.size(); ++k) {
-    const auto &r = runs[k];
+    const auto& r = runs[k];
     j.begin_object();
     j.key("seed").value(static_cast<long>(r.seed));
     j.key("wall_seconds").value(r.wall_seconds);
+    j.key("cpu_seconds").value(r.cpu_seconds);
     j.key("steps").value(r.n_steps);
     j.key("broken").value(r.n_broken);
     j.key("bonds").value(r.n_bonds);
@@ -692,26 +611,25 @@ PeelCaseRun run_peel_case(const PeelCase &c, const PeelCaseOptions &o) {
   j.end_object();
   write_file_atomically((dir / "summary.json").string(), j.str() + "\n");
   if (o.plots) {
-    const int rc =
-        run_plot_script({"case", dir.string()}, (dir / "plots.log").string());
+    int rc = run_plot_script({"case", dir.string()}, (dir / "plots.log").string());
+    // the figure plots of out_dir (peel_<figure>.png) with every case run there so far
+    if (rc == 0)
+      rc = run_plot_script({"figures", o.out_dir}, (dir / "plots_figures.log").string());
     if (rc != 0 && o.progress)
-      o.progress("peel " + c.name + ": plots failed (see " +
-                 (dir / "plots.log").string() + ")");
+      o.progress("peel " + c.name + ": plots failed (see " + (dir / "plots.log").string() + ")");
   }
   if (o.progress) {
     std::ostringstream s;
-    s << "peel " << c.name << ": steady force " << fmt(out.steady_force)
-      << " +- " << fmt(out.steady_force_sd)
-      << " mN/mm (G/2 = " << fmt(out.energy_balance_force) << "), audit error "
-      << fmt(100 * out.max_audit_error, 2) << " %, " << std::fixed
+    s << "peel " << c.name << ": steady force " << fmt(out.steady_force) << " +- "
+      << fmt(out.steady_force_sd) << " mN/mm (G/2 = " << fmt(out.energy_balance_force)
+      << "), audit error " << fmt(100 * out.max_audit_error, 2) << " %, " << std::fixed
       << std::setprecision(1) << out.result.wall_seconds << " s";
     o.progress(s.str());
   }
   return out;
 }
 
-std::string peel_report_section(const std::string &dir,
-                                const std::vector<PeelCase> &cases) {
+std::string peel_report_section(const std::string& dir, const std::vector<PeelCase>& cases) {
   std::ostringstream md;
   md << "## Peel tests (figures 7-8)\n\n";
   if (cases.empty()) {
@@ -719,8 +637,7 @@ std::string peel_report_section(const std::string &dir,
     return md.str();
   }
   // figure plots (all variants of a figure in one PNG)
-  run_plot_script({"figures", dir},
-                  (fs::path(dir) / "plots_peel.log").string());
+  run_plot_script({"figures", dir}, (fs::path(dir) / "plots_peel.log").string());
   md << "Ensemble-mean steady peel force per width (middle 60 % of the "
         "delamination range), its "
         "seed-to-seed standard deviation, and the energy-balance value G/2 of "
@@ -730,111 +647,91 @@ std::string peel_report_section(const std::string &dir,
         "(mN/mm) | "
         "force / (G/2) | audit error | ensemble time (s) |\n";
   md << "|---|---|---|---|---|---|---|---|---|---|\n";
-  std::map<
-      std::string,
-      std::vector<std::pair<const PeelCase *, std::map<std::string, double>>>>
-      by;
-  for (const auto &c : cases) {
+  std::map<std::string, std::vector<std::pair<const PeelCase*, std::map<std::string, double>>>> by;
+  for (const auto& c : cases) {
     const fs::path s = fs::path(dir) / c.name / "summary.json";
     std::string figs;
-    for (const auto &fg : c.figures)
+    for (const auto& fg : c.figures)
       figs += (figs.empty() ? "" : ", ") + fg;
     if (!fs::exists(s)) {
-      md << "| " << figs << " | " << c.label << " | " << c.name
-         << " | not run | | | | | | |\n";
+      md << "| " << figs << " | " << c.label << " | " << c.name << " | not run | | | | | | |\n";
       continue;
     }
     auto n = read_numbers(s.string());
-    for (const auto &fg : c.figures)
+    for (const auto& fg : c.figures)
       by[fg].push_back({&c, n});
-    md << "| " << figs << " | " << c.label << " | " << c.name << " | "
-       << n["n_seeds"] << " | " << fmt(n["steady_force_mN_per_mm"]) << " | "
-       << fmt(n["steady_force_sd_mN_per_mm"], 2) << " | "
-       << fmt(n["energy_balance_force_mN_per_mm"]) << " | "
-       << fmt(n["steady_force_mN_per_mm"] / n["energy_balance_force_mN_per_mm"],
-              3)
-       << " | " << fmt(100 * n["max_audit_error"], 2) << " % | "
-       << fmt(n["ensemble_wall_seconds"], 3) << " |\n";
+    md << "| " << figs << " | " << c.label << " | " << c.name << " | " << n["n_seeds"] << " | "
+       << fmt(n["steady_force_mN_per_mm"]) << " | " << fmt(n["steady_force_sd_mN_per_mm"], 2)
+       << " | " << fmt(n["energy_balance_force_mN_per_mm"]) << " | "
+       << fmt(n["steady_force_mN_per_mm"] / n["energy_balance_force_mN_per_mm"], 3) << " | "
+       << fmt(100 * n["max_audit_error"], 2) << " % | " << fmt(n["ensemble_wall_seconds"], 3)
+       << " |\n";
   }
   md << "\nClaims of the paper, on the ensemble means:\n\n";
-  auto claim =
-      [&](const std::string &fig, const std::string &what,
-          const std::function<bool(const std::map<std::string, double> &,
-                                   const std::map<std::string, double> &)>
-              &is_first,
-          const std::string &name) {
-        auto it = by.find(fig);
-        if (it == by.end() || it->second.size() < 2) {
-          md << "- " << what << ": not run\n";
-          return;
+  auto claim = [&](const std::string& fig, const std::string& what,
+                   const std::function<bool(const std::map<std::string, double>&,
+                                            const std::map<std::string, double>&)>& is_first,
+                   const std::string& name) {
+    auto it = by.find(fig);
+    if (it == by.end() || it->second.size() < 2) {
+      md << "- " << what << ": not run\n";
+      return;
+    }
+    const std::map<std::string, double>* hi = nullptr;
+    const std::map<std::string, double>* lo = nullptr;
+    for (const auto& [pc, n] : it->second) {
+      (void)pc;
+      for (const auto& [pc2, n2] : it->second)
+        if (&n != &n2 && is_first(n, n2)) {
+          hi = &n;
+          lo = &n2;
         }
-        const std::map<std::string, double> *hi = nullptr;
-        const std::map<std::string, double> *lo = nullptr;
-        for (const auto &[pc, n] : it->second) {
-          (void)pc;
-          for (const auto &[pc2, n2] : it->second)
-            if (&n != &n2 && is_first(n, n2)) {
-              hi = &n;
-              lo = &n2;
-            }
-        }
-        if (!hi) {
-          md << "- " << what << ": variants not found in " << fig << "\n";
-          return;
-        }
-        const double a = hi->at("steady_force_mN_per_mm"),
-                     b = lo->at("steady_force_mN_per_mm");
-        md << "- " << what << ": " << fmt(a) << " vs " << fmt(b) << " mN/mm -> "
-           << (a > b ? "**holds**" : "**does not hold**") << " (" << name
-           << ")\n";
-      };
+    }
+    if (!hi) {
+      md << "- " << what << ": variants not found in " << fig << "\n";
+      return;
+    }
+    const double a = hi->at("steady_force_mN_per_mm"), b = lo->at("steady_force_mN_per_mm");
+    md << "- " << what << ": " << fmt(a) << " vs " << fmt(b) << " mN/mm -> "
+       << (a > b ? "**holds**" : "**does not hold**") << " (" << name << ")\n";
+  };
   claim(
       "fig7", "30 deg peel force exceeds the 60 deg one",
-      [](const auto &x, const auto &y) {
-        return x.at("alpha_deg") < y.at("alpha_deg");
-      },
-      "fig7");
+      [](const auto& x, const auto& y) { return x.at("alpha_deg") < y.at("alpha_deg"); }, "fig7");
   claim(
       "fig8a", "doubling mean k_mm raises the peel force",
-      [](const auto &x, const auto &y) {
-        return x.at("k_mm_mean") > y.at("k_mm_mean");
-      },
-      "fig8a");
+      [](const auto& x, const auto& y) { return x.at("k_mm_mean") > y.at("k_mm_mean"); }, "fig8a");
   claim(
-      "fig8b",
-      "l_crit SD 100% gives a slightly higher mean force than SD 25% (paper)",
-      [](const auto &x, const auto &y) {
-        return x.at("l_crit_sd") > y.at("l_crit_sd");
-      },
-      "fig8b");
+      "fig8b", "l_crit SD 100% gives a slightly higher mean force than SD 25% (paper)",
+      [](const auto& x, const auto& y) { return x.at("l_crit_sd") > y.at("l_crit_sd"); }, "fig8b");
   md << "\n";
-  for (const auto &[fig, v] : by) {
+  for (const auto& [fig, v] : by) {
     (void)v;
     const std::string png = "peel_" + fig + ".png";
     if (fs::exists(fs::path(dir) / png))
       md << "![" << fig << "](" << png << ")\n\n";
   }
-  for (const auto &c : cases)
+  for (const auto& c : cases)
     if (fs::exists(fs::path(dir) / c.name / "peel_strip.png")) {
-      md << "![snapshots " << c.name << "](" << c.name
-         << "/peel_strip.png)\n\n";
+      md << "![snapshots " << c.name << "](" << c.name << "/peel_strip.png)\n\n";
       break;
     }
   return md.str();
 }
 
-std::string run_peel_cases_for_report(
-    const std::string &case_dir, const std::string &out_dir, bool quick,
-    const std::function<void(const std::string &)> &progress, int *n_failed) {
+std::string run_peel_cases_for_report(const std::string& case_dir, const std::string& out_dir,
+                                      bool quick,
+                                      const std::function<void(const std::string&)>& progress,
+                                      int* n_failed) {
   const std::vector<PeelCase> cases = all_peel_cases(case_dir);
-  for (const auto &c : cases) {
+  for (const auto& c : cases) {
     PeelCaseOptions o;
     o.out_dir = out_dir;
     o.quick = quick;
     o.progress = progress;
     try {
       run_peel_case(c, o);
-    } catch (const std::exception &e) {
+    } catch (const std::exception& e) {
       if (progress)
         progress("peel " + c.name + ": failed: " + e.what());
       if (n_failed)

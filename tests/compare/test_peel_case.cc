@@ -1,0 +1,126 @@
+// Peel case files: the shipped cases parse to the paper's table-4 values, malformed files name
+// file:line:entry, and a small case runs end to end (CSV per seed and mean, summary.json).
+#include "mesowall/compare/case_parser.h"
+#include "mesowall/compare/peel_case.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+using namespace mesowall::compare;
+namespace fs = std::filesystem;
+
+namespace {
+std::string cases_dir() {
+  return (fs::path(__FILE__).parent_path().parent_path().parent_path() / "cases").string();
+}
+
+/// The CaseError of parsing text, or a failure.
+CaseError error_of(const std::string& text) {
+  try {
+    parse_peel_case_string(text, "bad.prm");
+  } catch (const CaseError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "no CaseError for:\n" << text;
+  return CaseError("", 0, "", "", "");
+}
+
+const char* minimal = "set name = peel_x\nset label = x\n";
+} // namespace
+
+TEST(PeelCaseFiles, ShippedCasesCarryTable4AndTheFigureVariants) {
+  const auto cases = all_peel_cases(cases_dir());
+  ASSERT_EQ(cases.size(), 4u);
+  int in_fig7 = 0, in_fig8a = 0, in_fig8b = 0;
+  for (const auto& c : cases) {
+    const auto& p = c.config;
+    EXPECT_DOUBLE_EQ(p.matrix.mu0, 7.64);
+    EXPECT_DOUBLE_EQ(p.fibres.diagonal.k1, 996.6);
+    EXPECT_DOUBLE_EQ(p.fibres.diagonal.k2, 524.6);
+    EXPECT_DOUBLE_EQ(p.fibres.k_mf, 0.1);
+    EXPECT_DOUBLE_EQ(p.l_crit_mean, 0.01);
+    EXPECT_DOUBLE_EQ(p.width, 10.0);
+    EXPECT_DOUBLE_EQ(p.thickness, 0.5);
+    EXPECT_EQ(p.seeds.size(), 5u);
+    // folded pre-crack: the pulled edges 2 a0 + H/2 = 0.75 mm apart (paper's gap)
+    EXPECT_NEAR(2.0 * p.precrack_length + 0.5 * p.thickness, 0.75, 1e-12);
+    for (const auto& f : c.figures) {
+      in_fig7 += f == "fig7";
+      in_fig8a += f == "fig8a";
+      in_fig8b += f == "fig8b";
+    }
+  }
+  EXPECT_EQ(in_fig7, 2);
+  EXPECT_EQ(in_fig8a, 2);
+  EXPECT_EQ(in_fig8b, 2);
+  const PeelCase a60 = parse_peel_case_file(cases_dir() + "/peel_a60.prm");
+  EXPECT_DOUBLE_EQ(a60.config.fibres.alpha_deg, 60.0);
+  const PeelCase k = parse_peel_case_file(cases_dir() + "/peel_a30_kmm010.prm");
+  EXPECT_DOUBLE_EQ(k.config.k_mm_mean, 0.01);
+  EXPECT_DOUBLE_EQ(k.config.k_mm_sd, 0.001);
+  const PeelCase l = parse_peel_case_file(cases_dir() + "/peel_a30_lcrit_sd100.prm");
+  EXPECT_DOUBLE_EQ(l.config.l_crit_sd, 0.01);
+}
+
+TEST(PeelCaseFiles, UnitsAreConverted) {
+  const PeelCase c = parse_peel_case_string(
+      std::string(minimal) + "subsection geometry\n  set width = 5000 um\nend\n"
+                             "subsection interface\n  set k_mm mean = 5 mN/mm\nend\n");
+  EXPECT_DOUBLE_EQ(c.config.width, 5.0);
+  EXPECT_DOUBLE_EQ(c.config.k_mm_mean, 5.0);
+}
+
+TEST(PeelCaseFiles, ErrorsNameFileLineAndEntry) {
+  auto e = error_of(std::string(minimal) + "subsection geometry\n  set width = -1 mm\nend\n");
+  EXPECT_EQ(e.file, "bad.prm");
+  EXPECT_EQ(e.line, 4);
+  EXPECT_EQ(e.entry, "geometry/width");
+  e = error_of(std::string(minimal) + "subsection interface\n  set k_mm mean = 5 kPa\nend\n");
+  EXPECT_EQ(e.line, 4);
+  EXPECT_EQ(e.entry, "interface/k_mm mean");
+  e = error_of(std::string(minimal) + "subsection drive\n  set warp = 9\nend\n");
+  EXPECT_EQ(e.line, 4);
+  EXPECT_EQ(e.entry, "drive/warp");
+  e = error_of(std::string(minimal) + "subsection ensemble\n  set seeds = 1, 2, 2\nend\n");
+  EXPECT_EQ(e.entry, "ensemble/seeds");
+  e = error_of(std::string(minimal) + "subsection geometry\n  set length = 1 mm\n"
+                                      "  set precrack length = 2 mm\nend\n");
+  EXPECT_EQ(e.line, 5);
+  EXPECT_EQ(e.entry, "geometry/precrack length");
+  e = error_of(std::string(minimal) + "subsection geometry\n");
+  EXPECT_EQ(e.line, 3);
+  e = error_of("set label = x\n");
+  EXPECT_EQ(e.entry, "name");
+  const std::string what = error_of(std::string(minimal) + "set figures = \n").what();
+  EXPECT_NE(what.find("bad.prm:3: entry 'figures'"), std::string::npos) << what;
+}
+
+TEST(PeelCaseFiles, SmallCaseRunsEndToEnd) {
+  const std::string text = std::string("set name = peel_small\nset label = small\n") +
+                           "subsection geometry\n  set width = 1 mm\n  set length = 2 mm\n"
+                           "  set l0 = 0.2 mm\nend\n"
+                           "subsection material\n  set fibres = none\nend\n"
+                           "subsection interface\n  set k_mm mean = 0.04 N/m\n"
+                           "  set k_mm sd = 0.004 N/m\n  set l_crit mean = 0.02 mm\n"
+                           "  set l_crit sd = 0.005 mm\nend\n"
+                           "subsection ensemble\n  set seeds = 1, 2\n  set snapshots = 3\nend\n";
+  const PeelCase c = parse_peel_case_string(text, "small.prm");
+  const fs::path out = fs::temp_directory_path() / "mesowall_test_peel_case";
+  fs::remove_all(out);
+  PeelCaseOptions o;
+  o.out_dir = out.string();
+  o.plots = false;
+  const PeelCaseRun r = run_peel_case(c, o);
+  for (const char* f : {"peel.csv", "peel_seed1.csv", "peel_seed2.csv", "summary.json"})
+    EXPECT_TRUE(fs::exists(out / "peel_small" / f)) << f;
+  EXPECT_TRUE(fs::exists(out / "peel_small" / "snapshots" / "seed1" / "particles.pvd"));
+  EXPECT_FALSE(fs::exists(out / "peel_small" / "snapshots" / "seed2")); // first seed only
+  EXPECT_LT(r.max_audit_error, 0.02);
+  EXPECT_GT(r.steady_force, r.energy_balance_force);
+  const std::string md = peel_report_section(out.string(), {c});
+  EXPECT_NE(md.find("peel_small"), std::string::npos);
+  fs::remove_all(out);
+}
