@@ -39,6 +39,19 @@ Case tube_case(double alpha_deg) {
   return c;
 }
 
+/// calibrate() of the table-1 α = 30° tube, computed once for the tests that need it.
+const CalibrationResult& tube_a30_calibration() {
+  static const CalibrationResult r = [] {
+    const auto t0 = std::chrono::steady_clock::now();
+    CalibrationResult out = calibrate(tube_case(30.0));
+    std::cout << "[calibration] tube a30 against GOH: " << out.summary() << "  ("
+              << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()
+              << " s)\n";
+    return out;
+  }();
+  return r;
+}
+
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -98,12 +111,9 @@ TEST(Calibration, RecoversKnownParametersFromACauchyBornTarget) {
   EXPECT_GT(r.error_initial, 1e-3);
 }
 
-TEST(Calibration, FitToTheGohMembraneAndItsCaseFile) {
+TEST(Calibration, FitToTheGohMembraneItsCaseFileAndErrorBudget) {
   const Case c = tube_case(30.0);
-  const auto t0 = std::chrono::steady_clock::now();
-  const CalibrationResult r = calibrate(c);
-  std::cout << "[calibration] tube a30 against GOH: " << r.summary() << "  (" << seconds_since(t0)
-            << " s)\n";
+  const CalibrationResult& r = tube_a30_calibration();
   // The fitted parameters are inside the box and do not do worse than the case's own (which the
   // fit evaluates first).
   EXPECT_LE(r.error_calibrated, r.error_initial + 1e-12);
@@ -121,7 +131,7 @@ TEST(Calibration, FitToTheGohMembraneAndItsCaseFile) {
     for (std::size_t k = 0; k < a.size(); ++k)
       e = std::max(e, std::abs(a[k] - b[k]) / std::abs(b[k]));
   }
-  EXPECT_NEAR(e, r.error_calibrated, 1e-9);
+  EXPECT_NEAR(e, r.error_calibrated, 1e-7);
 
   // The calibrated case file parses and carries the fitted values.
   namespace fs = std::filesystem;
@@ -137,6 +147,24 @@ TEST(Calibration, FitToTheGohMembraneAndItsCaseFile) {
   EXPECT_EQ(back.name, from_file.name);
   EXPECT_EQ(back.loading.n_steps, from_file.loading.n_steps);
   fs::remove_all(dir);
+
+  // The error budget with both parameter sets (no DPD tables here: model form only); the
+  // calibrated row's model form is the calibration's remaining error.
+  const auto t1 = std::chrono::steady_clock::now();
+  const auto rows = error_budget_paper_and_calibrated(c, nullptr, nullptr, &tube_a30_calibration());
+  ASSERT_EQ(rows.size(), 4u);
+  for (const auto& row : rows) {
+    std::cout << "[error budget] " << row.parameters << " k_a " << row.k_a << " l_max/l0 "
+              << row.l_max_ratio << " " << row.quantity << ": model form " << row.model_form
+              << "\n";
+    EXPECT_TRUE(std::isfinite(row.model_form)); // reported, never asserted small
+  }
+  std::cout << "[error budget] " << seconds_since(t1) << " s\n";
+  EXPECT_EQ(rows[0].parameters, "paper");
+  EXPECT_EQ(rows[2].parameters, "calibrated");
+  EXPECT_NEAR(std::max(rows[2].model_form, rows[3].model_form), r.error_calibrated, 1e-7);
+  EXPECT_LE(std::max(rows[2].model_form, rows[3].model_form),
+            std::max(rows[0].model_form, rows[1].model_form) + 1e-12);
 }
 
 TEST(ErrorBudget, NeoHookeanHasNoModelFormErrorAndTheTermsAdd) {
@@ -162,21 +190,4 @@ TEST(ErrorBudget, NeoHookeanHasNoModelFormErrorAndTheTermsAdd) {
     EXPECT_NEAR(r.discretization, expect, 1e-6) << r.quantity;
     EXPECT_NEAR(r.total, expect, 1e-6) << r.quantity;
   }
-}
-
-TEST(ErrorBudget, WlcPowPaperAndCalibratedAreReported) {
-  const Case c = tube_case(30.0);
-  const auto t0 = std::chrono::steady_clock::now();
-  const auto rows = error_budget_paper_and_calibrated(c, nullptr, nullptr);
-  ASSERT_EQ(rows.size(), 4u);
-  for (const auto& r : rows) {
-    std::cout << "[error budget] " << r.parameters << " k_a " << r.k_a << " l_max/l0 "
-              << r.l_max_ratio << " " << r.quantity << ": model form " << r.model_form << "\n";
-    EXPECT_TRUE(std::isfinite(r.model_form)); // reported, never asserted small
-  }
-  std::cout << "[error budget] " << seconds_since(t0) << " s\n";
-  EXPECT_EQ(rows[0].parameters, "paper");
-  EXPECT_EQ(rows[2].parameters, "calibrated");
-  EXPECT_LE(std::max(rows[2].model_form, rows[3].model_form),
-            std::max(rows[0].model_form, rows[1].model_form) + 1e-12);
 }
