@@ -15,3 +15,16 @@ foreach(src ${MESOWALL_TESTS_continuum})
     mesowall_use_dealii(continuum-${name})
   endif()
 endforeach()
+
+# FE: two MPI ranks give the same answer as one (test_fe_mpi.cc compares MPI_COMM_WORLD against
+# MPI_COMM_SELF on every rank); run under mpirun -np 2.
+if(TARGET mesowall_fe AND TARGET continuum-test_fe_mpi)
+  find_program(MESOWALL_MPIRUN NAMES mpirun mpiexec)
+  if(MESOWALL_MPIRUN)
+    add_test(NAME continuum-fe-mpi-2-ranks
+             COMMAND ${MESOWALL_MPIRUN} -np 2 --oversubscribe $<TARGET_FILE:continuum-test_fe_mpi>
+             WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    set_tests_properties(continuum-fe-mpi-2-ranks PROPERTIES LABELS "continuum;mpi" TIMEOUT 600
+                         ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_NUM_THREADS=1")
+  endif()
+endif()
