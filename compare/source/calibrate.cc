@@ -156,7 +156,7 @@ CalibrationResult calibrate_to(const Case& c, const Table& target,
 namespace {
 
 /// Max error of quantity q of a against the reference b (relative, or by b's range); NaN if a
-/// table lacks the column or they share no load.
+/// table lacks the column, or a does not cover b's whole load path.
 double max_difference(const Table& a, const Table& b, const std::string& q, bool by_range) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   if (a.rows.empty() || b.rows.empty() || a.find(q) < 0 || b.find(q) < 0)
@@ -165,6 +165,17 @@ double max_difference(const Table& a, const Table& b, const std::string& q, bool
     const TableDifference d = compare_tables(a, b);
     const QuantityDifference* e = d.find(q);
     if (!e || e->n_points == 0)
+      return nan;
+    // a must cover the reference's whole load path: a run that stopped early (e.g. a DPD run that
+    // did not converge at some load) has no error over the path, it is not a small one.
+    double b_lo = std::numeric_limits<double>::infinity(), b_hi = -b_lo;
+    for (const auto& row : b.rows)
+      if (std::isfinite(row[0])) {
+        b_lo = std::min(b_lo, row[0]);
+        b_hi = std::max(b_hi, row[0]);
+      }
+    const double slack = 1e-9 * std::max(1.0, std::abs(b_hi) + std::abs(b_lo));
+    if (d.load_min > b_lo + slack || d.load_max < b_hi - slack)
       return nan;
     if (!by_range)
       return e->max_rel;

@@ -190,4 +190,11 @@ TEST(ErrorBudget, NeoHookeanHasNoModelFormErrorAndTheTermsAdd) {
     EXPECT_NEAR(r.discretization, expect, 1e-6) << r.quantity;
     EXPECT_NEAR(r.total, expect, 1e-6) << r.quantity;
   }
+  // A DPD run that stopped half-way has no error over the load path (NaN), not a small one.
+  fake.rows.resize(fake.rows.size() / 2);
+  for (const auto& r : error_budget(c, &fake)) {
+    EXPECT_TRUE(std::isnan(r.discretization)) << r.quantity;
+    EXPECT_TRUE(std::isnan(r.total)) << r.quantity;
+    EXPECT_LT(r.model_form, 1e-6) << r.quantity;
+  }
 }

@@ -90,7 +90,8 @@ struct ErrorBudgetRow {
   double l_max_ratio = 0.0;
   std::string quantity;  ///< e.g. "lambda_theta"
   bool by_range = false; ///< normalised by the reference's range (forces)
-  /// DPD vs its Cauchy-Born membrane (discretization and end effects). NaN without a DPD table.
+  /// DPD vs its Cauchy-Born membrane (discretization and end effects). NaN without a DPD table
+  /// or if the DPD table does not cover the whole load path (a run that stopped early).
   double discretization = 0.0;
   /// Cauchy-Born vs GOH membrane: the model-form error (rounding for neo_hookean). Reported,
   /// never assumed small.
