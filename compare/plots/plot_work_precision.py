@@ -1,6 +1,8 @@
 #!/usr/bin/python3
 """Work-precision plot (what accuracy costs in time) of one CSV with columns
-series,parameter,value,n,wall_s,error (written by compare::write_work_precision_csv()).
+series,parameter,value,n,wall_s,cpu_s,error (written by compare::write_work_precision_csv()).
+The time axis is cpu_s (the run's CPU time = its wall time on an idle core; every model run is
+single-threaded) when present, else wall_s.
 
 Usage: /usr/bin/python3 compare/plots/plot_work_precision.py WP.csv [--title TEXT]
 Writes WP.{png,svg}: error versus wall time, log-log, one line per series (e.g. "DPD particles",
@@ -25,21 +27,22 @@ def plot_work_precision(path, title=None):
     for s in data["series"]:
         if s not in series:
             series.append(s)
+    tcol = "cpu_s" if "cpu_s" in cols else "wall_s"
     fig, ax = plt.subplots(figsize=(5.6, 4.2))
     markers = "osd^v<>"
     for i, s in enumerate(series):
         idx = [k for k, v in enumerate(data["series"]) if v == s
-               and data["wall_s"][k] > 0 and data["error"][k] > 0 and math.isfinite(data["error"][k])]
+               and data[tcol][k] > 0 and data["error"][k] > 0 and math.isfinite(data["error"][k])]
         if not idx:
             continue
-        xs = [data["wall_s"][k] for k in idx]
+        xs = [data[tcol][k] for k in idx]
         ys = [data["error"][k] for k in idx]
         ax.loglog(xs, ys, marker=markers[i % len(markers)], label=s)
         for k, x, y in zip(idx, xs, ys):
             v = data["value"][k]
             txt = f"{data['parameter'][k]}={v:g}" if isinstance(v, float) else str(v)
             ax.annotate(txt, (x, y), fontsize=5, xytext=(3, 3), textcoords="offset points")
-    ax.set_xlabel("wall time (s)")
+    ax.set_xlabel("CPU time = idle-core wall time (s)" if tcol == "cpu_s" else "wall time (s)")
     ax.set_ylabel("max relative error")
     ax.grid(alpha=0.3, which="both")
     ax.legend(fontsize=7)

@@ -207,6 +207,8 @@ int cmd_verify(const Args& a, std::ostream& out, std::ostream& err) {
   const auto t0 = std::chrono::steady_clock::now();
   const std::string dir = a.cases.empty() ? default_cases_dir() : a.cases;
   const std::vector<Case> cases = all_cases(dir);
+  // Peel cases are checked before anything runs as well (a malformed one stops verify here).
+  const std::size_t n_peel = all_peel_cases(dir).size();
   out << "verify" << (a.quick ? " --quick" : "") << ": " << cases.size() << " cases from " << dir
       << " -> " << a.out << std::endl;
   int n_failed = 0;
@@ -279,9 +281,29 @@ int cmd_verify(const Args& a, std::ostream& out, std::ostream& err) {
         out << "wrote " << f << std::endl;
     }
   }
+  // Peel tests (cases/peel_*.prm, the peel engineer's run_peel_case and report section).
+  std::string peel_section;
+  if (n_peel > 0 && a.models.empty()) {
+    int n_peel_failed = 0;
+    const auto tp = std::chrono::steady_clock::now();
+    try {
+      peel_section = run_peel_cases_for_report(
+          dir, a.out, a.quick,
+          [&](const std::string& line) {
+            out << "[" << std::setw(8) << elapsed(t0) << "] " << line << std::endl;
+          },
+          &n_peel_failed);
+    } catch (const std::exception& e) {
+      err << "mesowall verify: peel cases: " << e.what() << std::endl;
+      ++n_peel_failed;
+    }
+    n_failed += n_peel_failed;
+    out << "verify: " << n_peel << " peel cases in " << elapsed(tp) << std::endl;
+  }
   // The report: figures and report.md from the CSVs.
   try {
     ReportData data = collect_results(a.out, cases);
+    data.peel_section = peel_section;
     data.total_seconds = seconds_models;
     std::ostringstream note;
     note << "Command: `mesowall verify" << (a.quick ? " --quick" : "") << "` with " << o.n_threads

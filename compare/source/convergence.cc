@@ -207,10 +207,10 @@ void write_work_precision_csv(const std::vector<WorkPoint>& points, const std::s
     std::ofstream o(tmp);
     if (!o)
       throw std::runtime_error("cannot write " + tmp);
-    o << "series,parameter,value,n,wall_s,error\n" << std::setprecision(10);
+    o << "series,parameter,value,n,wall_s,cpu_s,error\n" << std::setprecision(10);
     for (const auto& p : points)
       o << p.series << ',' << p.parameter << ',' << p.value << ',' << p.n_unknowns << ','
-        << p.wall_seconds << ',' << p.error << '\n';
+        << p.wall_seconds << ',' << p.cpu_seconds << ',' << p.error << '\n';
     if (!o)
       throw std::runtime_error("error while writing " + tmp);
   }
@@ -229,7 +229,7 @@ std::vector<WorkPoint> read_work_precision_csv(const std::string& path) {
     std::stringstream ss(line);
     for (std::string cell; std::getline(ss, cell, ',');)
       cells.push_back(cell);
-    if (cells.size() != 6)
+    if (cells.size() != 7)
       continue;
     WorkPoint p;
     p.series = cells[0];
@@ -237,7 +237,8 @@ std::vector<WorkPoint> read_work_precision_csv(const std::string& path) {
     p.value = std::strtod(cells[2].c_str(), nullptr);
     p.n_unknowns = std::strtol(cells[3].c_str(), nullptr, 10);
     p.wall_seconds = std::strtod(cells[4].c_str(), nullptr);
-    p.error = std::strtod(cells[5].c_str(), nullptr);
+    p.cpu_seconds = std::strtod(cells[5].c_str(), nullptr);
+    p.error = std::strtod(cells[6].c_str(), nullptr);
     out.push_back(p);
   }
   return out;
@@ -274,7 +275,7 @@ std::string tol_label(double t) {
 
 int dpd_coarsening_shift(const Case& c) {
   int s = 0;
-  for (double n = estimated_matrix_particles(c); n > 400.0 && s < 4; n /= 4.0)
+  for (double n = estimated_matrix_particles(c); n > 150.0 && s < 4; n /= 4.0)
     ++s;
   return s;
 }
@@ -369,6 +370,7 @@ StudyResult assemble_study(const StudyPlan& plan, const std::vector<CaseRun>& ru
     WorkPoint wp;
     wp.n_unknowns = lv.n_unknowns;
     wp.wall_seconds = lv.wall_seconds;
+    wp.cpu_seconds = r->cpu_seconds;
     wp.error = worst;
     wp.value = e.value;
     if (e.kind == "dpd_tol") {

@@ -138,21 +138,35 @@ Table read_csv_table(const std::string& path) {
   return t;
 }
 
+double error_goal(const Case& c, const std::string& model, const std::string& reference,
+                  const std::string& quantity) {
+  if (model == "fe")
+    return reference == "thickwall" || (!c.is_tube() && reference == "membrane") ? 0.005 : 0.0;
+  if (model != "dpd" || (reference != "membrane" && reference != "cauchy_born"))
+    return 0.0;
+  if (!c.is_tube())
+    return quantity == "lambda_x" || quantity == "lambda_y" ? 0.02 : 0.0;
+  if (c.material.layout == dpd::FibreConfig::Layout::four_fibre)
+    return quantity == "outer_diameter_mm" ? 0.02 : quantity == "axial_force_mN" ? 0.05 : 0.0;
+  return quantity == "lambda_theta" ? 0.01 : quantity == "lambda_z" ? 0.025 : 0.0;
+}
+
 std::vector<ErrorRow> case_errors(const Case& c, const std::map<std::string, Table>& tables) {
   std::vector<ErrorRow> out;
   const auto qs = compared_quantities(c);
-  for (const std::string ref : {"membrane", "cauchy_born"}) {
+  for (const std::string ref : {"membrane", "cauchy_born", "thickwall"}) {
     auto r = tables.find(ref);
     if (r == tables.end())
       continue;
     for (const auto& [model, t] : tables) {
-      if (model == ref || (ref == "cauchy_born" && model != "dpd"))
+      if (model == ref || (ref == "cauchy_born" && model != "dpd") ||
+          (ref == "thickwall" && model != "fe"))
         continue;
       for (const auto& [q, by_range] : qs) {
         const double e =
             max_error(t, r->second, q, by_range ? ErrorNorm::range : ErrorNorm::relative);
         if (std::isfinite(e) || std::isinf(e))
-          out.push_back({model, ref, q, e, by_range, 0.0});
+          out.push_back({model, ref, q, e, by_range, error_goal(c, model, ref, q)});
       }
     }
   }
@@ -183,6 +197,7 @@ ReportData collect_results(const std::string& dir, const std::vector<Case>& case
     cr.name = c.name;
     cr.description = c.description;
     cr.wall_seconds = nan_v;
+    cr.cpu_seconds = nan_v;
     const fs::path cd = fs::path(dir) / c.name;
     std::map<std::string, Table> tables;
     for (const std::string m : {"dpd", "membrane", "thickwall", "fe", "cauchy_born",
@@ -218,6 +233,7 @@ ReportData collect_results(const std::string& dir, const std::vector<Case>& case
         ModelRun run;
         run.model = m;
         run.wall_seconds = json_number_in(text, m, {"wall_seconds", "wall_time_s", "wall_s"});
+        run.cpu_seconds = json_number_in(text, m, {"cpu_seconds"});
         const double n = json_number_in(text, m, {"n_particles", "particles", "n_dofs", "dofs"});
         run.size = std::isfinite(n) ? static_cast<long>(n) : 0;
         cr.runs.push_back(run);
@@ -230,9 +246,24 @@ ReportData collect_results(const std::string& dir, const std::vector<Case>& case
           any = true;
         }
       cr.wall_seconds = any ? total : nan_v;
+      double cpu = 0.0;
+      bool any_cpu = false;
+      for (const auto& r : cr.runs)
+        if (std::isfinite(r.cpu_seconds)) {
+          cpu += r.cpu_seconds;
+          any_cpu = true;
+        }
+      cr.cpu_seconds = any_cpu ? cpu : nan_v;
+      const std::size_t k = text.find("\"elapsed_seconds\"");
+      if (k != std::string::npos) {
+        const std::size_t colon = text.find(':', k);
+        cr.elapsed_seconds = std::strtod(text.c_str() + colon + 1, nullptr);
+      } else {
+        cr.elapsed_seconds = nan_v;
+      }
     } else {
       for (const auto& [m, t] : main_tables)
-        cr.runs.push_back({m, nan_v, 0});
+        cr.runs.push_back({m, nan_v, nan_v, 0});
     }
     d.cases.push_back(cr);
   }
@@ -241,7 +272,7 @@ ReportData collect_results(const std::string& dir, const std::vector<Case>& case
     std::vector<fs::path> files;
     for (const auto& e : fs::recursive_directory_iterator(dir))
       if (e.is_regular_file() && e.path().extension() == ".csv" &&
-          e.path().filename().string().rfind("convergence", 0) == 0)
+          e.path().filename().string().rfind("convergence_", 0) == 0)
         files.push_back(e.path());
     std::sort(files.begin(), files.end());
     for (const auto& f : files) {
@@ -249,7 +280,8 @@ ReportData collect_results(const std::string& dir, const std::vector<Case>& case
       if (!t || t->find("h_mm") < 0)
         continue;
       ConvergenceStudy st;
-      st.name = fs::relative(f, dir).string();
+      st.name = f.stem().string().substr(std::string("convergence_").size());
+      d.convergence_files.push_back(fs::relative(f, dir).string());
       const int ih = t->find("h_mm"), il = t->find("level"), iw = t->find("wall_s");
       int in = -1;
       for (std::size_t i = 0; i < t->columns.size(); ++i)
@@ -270,6 +302,19 @@ ReportData collect_results(const std::string& dir, const std::vector<Case>& case
       }
       d.convergence.push_back(st);
     }
+    std::vector<fs::path> wp;
+    for (const auto& e : fs::directory_iterator(dir))
+      if (e.is_regular_file() && e.path().extension() == ".csv" &&
+          e.path().filename().string().rfind("work_precision_", 0) == 0)
+        wp.push_back(e.path());
+    std::sort(wp.begin(), wp.end());
+    for (const auto& f : wp)
+      try {
+        d.work_precision.emplace_back(
+            f.stem().string().substr(std::string("work_precision_").size()),
+            read_work_precision_csv(f.string()));
+      } catch (const std::exception&) {
+      }
   }
   return d;
 }
@@ -312,17 +357,65 @@ bool make_plots(const std::string& dir) {
   return true;
 }
 
+namespace {
+
+/// Markdown image lines of the PNGs directly in `folder` (relative to dir) whose name starts with
+/// `prefix`.
+std::string images(const fs::path& dir, const std::string& folder, const std::string& prefix) {
+  std::vector<std::string> names;
+  const fs::path f = dir / folder;
+  if (fs::is_directory(f))
+    for (const auto& e : fs::directory_iterator(f))
+      if (e.is_regular_file() && e.path().extension() == ".png" &&
+          e.path().filename().string().rfind(prefix, 0) == 0)
+        names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  std::ostringstream s;
+  for (const auto& n : names)
+    s << "![" << fs::path(n).stem().string() << "]("
+      << (folder.empty() ? n : (fs::path(folder) / n).string()) << ")\n\n";
+  return s.str();
+}
+
+std::string pass_mark(const ErrorRow& e) {
+  if (e.tolerance <= 0)
+    return "";
+  return e.pass() ? "pass" : "**FAIL**";
+}
+
+} // namespace
+
 void write_report(const std::string& dir, const ReportData& data) {
   std::ostringstream s;
   s << "# " << data.title << "\n\n";
   for (const auto& n : data.notes)
     s << n << "\n\n";
   if (data.total_seconds > 0)
-    s << "Total time: " << fmt(data.total_seconds, 3) << " s.\n\n";
+    s << "Total time (models, plots and this page): " << fmt(data.total_seconds, 3) << " s.\n\n";
+  int n_goals = 0, n_pass = 0;
+  for (const auto& c : data.cases)
+    for (const auto& e : c.errors)
+      if (e.tolerance > 0) {
+        ++n_goals;
+        n_pass += e.pass();
+      }
+  s << "Goals of issue 4 met: **" << n_pass << " of " << n_goals
+    << "** (table \"Errors along the load path\").\n\n";
+  s << "Contents: [times](#cases-and-times) · [errors](#errors-along-the-load-path) · "
+       "[decomposition](#error-decomposition-spec-43) · [convergence](#convergence) · "
+       "[work precision](#work-precision) · [figures](#figures)"
+    << (data.peel_section.empty() ? "" : " · [peel](#peel-tests)") << "\n\n";
 
   // Times.
-  s << "## Cases and times\n\n| case | models (wall time s, particles/DoFs) | total s |\n"
-       "|---|---|---|\n";
+  s << "## Cases and times\n\n"
+       "Model wall times in s (particles or DoFs); *reused* = same inputs as another case, run "
+       "once. \"models s\" is the sum of the case's own runs, \"elapsed s\" the time from its "
+       "first model start to its outputs (models of different cases run concurrently).\n\n"
+       "\"cpu s\" is the CPU time of the case's runs: what they cost on an idle core, "
+       "independent of the load of the machine.\n\n"
+       "| case | models (wall time s, particles/DoFs) | models s | cpu s | elapsed s | goals met "
+       "|\n"
+       "|---|---|---|---|---|---|\n";
   for (const auto& c : data.cases) {
     s << "| " << c.name << " | ";
     for (std::size_t i = 0; i < c.runs.size(); ++i) {
@@ -331,23 +424,41 @@ void write_report(const std::string& dir, const ReportData& data) {
       if (r.size > 0)
         s << " (" << r.size << ")";
     }
-    s << " | " << fmt(c.wall_seconds, 3) << " |\n";
+    int g = 0, p = 0;
+    for (const auto& e : c.errors)
+      if (e.tolerance > 0) {
+        ++g;
+        p += e.pass();
+      }
+    s << " | " << fmt(c.wall_seconds, 3) << " | " << fmt(c.cpu_seconds, 3) << " | "
+      << fmt(c.elapsed_seconds, 3) << " | ";
+    if (g)
+      s << p << "/" << g;
+    s << " |\n";
   }
 
   // Errors.
   s << "\n## Errors along the load path\n\nMax over the load path of |model − reference| / "
-       "|reference| (forces: / range of the reference).\n\n"
-       "| case | model | reference | quantity | max error | goal |\n|---|---|---|---|---|---|\n";
+       "|reference| (\"(range)\": / range of the reference along the path, for forces that pass "
+       "through zero). Goals: DPD at the paper's resolution against the membrane (GOH, and its "
+       "own Cauchy-Born limit): two-fibre tube λθ ≤ 1 %, λz ≤ 2.5 %; sheet ≤ 2 %; four-fibre "
+       "outer diameter ≤ 2 %, axial force ≤ 5 % of range. FE against the thick wall (sheet: "
+       "the membrane, exact there) ≤ 0.5 %.\n\n"
+       "| case | model | reference | quantity | max error | goal | |\n"
+       "|---|---|---|---|---|---|---|\n";
   for (const auto& c : data.cases)
     for (const auto& e : c.errors)
       s << "| " << c.name << " | " << e.model << " | " << e.reference << " | " << e.quantity
         << (e.by_range ? " (range)" : "") << " | " << fmt(e.max_error, 3, true) << " | "
-        << (e.tolerance > 0 ? fmt(e.tolerance, 2, true) : "") << " |\n";
+        << (e.tolerance > 0 ? "≤ " + fmt(e.tolerance, 2, true) : "") << " | " << pass_mark(e)
+        << " |\n";
 
   // Decomposition.
   s << "\n## Error decomposition (SPEC §4.3)\n\n"
        "discretization = DPD vs its Cauchy-Born membrane; model form = Cauchy-Born vs GOH "
-       "membrane (zero for neo_hookean); total = DPD vs GOH membrane.\n\n"
+       "membrane (zero for neo_hookean); total = DPD vs GOH membrane. \"calibrated\": k_a and "
+       "l_max/l0 fitted (SPEC §4.4, `compare::calibrate`) so that the Cauchy-Born membrane "
+       "follows the GOH membrane.\n\n"
        "| case | parameters | quantity | discretization | model form | total |\n"
        "|---|---|---|---|---|---|\n";
   for (const auto& c : data.cases)
@@ -378,31 +489,73 @@ void write_report(const std::string& dir, const ReportData& data) {
   }
 
   // Convergence.
-  if (!data.convergence.empty()) {
-    s << "\n## Convergence\n\n";
+  s << "\n## Convergence\n\n";
+  if (data.convergence.empty()) {
+    s << "No refinement study in this folder (`mesowall verify` without --quick, or `mesowall "
+         "convergence CASE.prm`, writes them).\n";
+  } else {
+    s << "Max error along the load path per level; order p of error ≈ C h^p fitted by least "
+         "squares over the levels (h: DPD matrix edge length, FE cell size through the wall). "
+         "DPD against its continuum limit (GOH membrane for neo_hookean, Cauchy-Born for "
+         "wlc_pow), FE against the thick wall (sheet: the membrane).\n\n"
+         "| study | quantity | levels | unknowns | finest error | order p | R² |\n"
+         "|---|---|---|---|---|---|---|\n";
+    for (const auto& st : data.convergence)
+      for (const auto& q : st.quantities()) {
+        s << "| " << st.name << " | " << q << " | " << st.levels.size() << " | "
+          << st.levels.front().n_unknowns << "–" << st.levels.back().n_unknowns << " | "
+          << fmt(st.levels.back().errors.at(q), 3, true) << " | ";
+        try {
+          const OrderFit f = st.fit(q);
+          s << fmt(f.order, 3) << " | " << fmt(f.r_squared, 3) << " |\n";
+        } catch (const std::exception&) {
+          s << "– | – |\n";
+        }
+      }
+    s << "\n";
     for (const auto& st : data.convergence)
       s << "```\n" << st.text_table() << "```\n\n";
+    s << images(dir, "", "convergence_");
   }
 
-  // Figures.
-  s << "\n## Figures\n\n";
-  std::vector<fs::path> pngs;
-  if (fs::exists(dir))
-    for (const auto& e : fs::recursive_directory_iterator(dir))
-      if (e.is_regular_file() && e.path().extension() == ".png")
-        pngs.push_back(fs::relative(e.path(), dir));
-  std::sort(pngs.begin(), pngs.end());
-  std::string last;
-  for (const auto& p : pngs) {
-    const std::string folder = p.has_parent_path() ? p.parent_path().string() : "";
-    if (folder != last) {
-      s << "### " << (folder.empty() ? "studies" : folder) << "\n\n";
-      last = folder;
-    }
-    s << "![" << p.stem().string() << "](" << p.string() << ")\n\n";
+  // Work precision.
+  s << "\n## Work precision\n\n";
+  if (data.work_precision.empty()) {
+    s << "No work-precision data in this folder (`mesowall verify` without --quick writes "
+         "them).\n";
+  } else {
+    s << "What accuracy costs in time: max error (over the compared quantities, along the "
+         "load path) against the run's CPU time (= its wall time on an idle core; every model "
+         "run is single-threaded). DPD: particle-count levels and force-residual "
+         "tolerances (at the paper's resolution); FE: refinement levels with Q1 and Q2 "
+         "elements. One figure per case family.\n\n"
+         "| case | series | parameter | unknowns | wall s | cpu s | max error |\n"
+         "|---|---|---|---|---|---|---|\n";
+    for (const auto& [name, pts] : data.work_precision)
+      for (const auto& p : pts)
+        s << "| " << name << " | " << p.series << " | " << p.parameter << " = " << p.value << " | "
+          << p.n_unknowns << " | " << fmt(p.wall_seconds, 3) << " | " << fmt(p.cpu_seconds, 3)
+          << " | " << fmt(p.error, 3, true) << " |\n";
+    s << "\n" << images(dir, "", "work_precision_");
   }
-  if (pngs.empty())
-    s << "(no figures: run compare/plots/plot_all.py " << dir << ")\n";
+
+  // Peel.
+  if (!data.peel_section.empty())
+    s << "\n## Peel tests\n\n" << data.peel_section << "\n";
+
+  // Figures of the cases.
+  s << "\n## Figures\n\nPer case: the paper-style figure (DPD points over the continuum curves) "
+       "and the difference of each model to the GOH membrane.\n\n";
+  bool any = false;
+  for (const auto& c : data.cases) {
+    const std::string imgs = images(dir, c.name, "");
+    if (imgs.empty())
+      continue;
+    any = true;
+    s << "### " << c.name << "\n\n" << imgs;
+  }
+  if (!any)
+    s << "(no figures: run /usr/bin/python3 compare/plots/plot_all.py " << dir << ")\n";
 
   fs::create_directories(dir);
   const std::string path = (fs::path(dir) / "report.md").string(), tmp = path + ".tmp";

@@ -13,6 +13,7 @@
 #include "mesowall/dpd/run.h"
 
 #include <mpi.h>
+#include <time.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -283,8 +284,16 @@ Table to_output_contract(const Case& c, Model m, Table raw) {
   return raw;
 }
 
+/// CPU time of the calling thread (s).
+double thread_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
 ModelResult run_model(const Case& c, Model m, const RunOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
+  const double cpu0 = thread_cpu_seconds();
   ModelResult r;
   r.model = m;
   try {
@@ -312,6 +321,7 @@ ModelResult run_model(const Case& c, Model m, const RunOptions& options) {
     r.message = e.what();
   }
   r.wall_seconds = seconds_since(t0);
+  r.cpu_seconds = thread_cpu_seconds() - cpu0;
   return r;
 }
 
@@ -331,8 +341,8 @@ std::vector<Model> ordered_models(const Case& c, const RunOptions& options) {
 std::string progress_line(const Case& c, const ModelResult& r) {
   std::ostringstream o;
   o << std::left << std::setw(22) << c.name << " " << std::setw(12) << to_string(r.model) << " "
-    << std::setw(15) << r.status << " " << std::right << std::setw(9)
-    << fmt_seconds(r.wall_seconds);
+    << std::setw(15) << r.status << " " << std::right << std::setw(9) << fmt_seconds(r.wall_seconds)
+    << " (cpu " << fmt_seconds(r.cpu_seconds) << ")";
   if (r.n_particles)
     o << "  " << r.n_particles << " particles";
   if (r.n_dofs)
@@ -561,10 +571,15 @@ std::vector<CaseRun> run_cases(const std::vector<Case>& cases, const RunOptions&
     }
     return ti;
   };
+  // Cases that are not written (study variants) write no VTK either.
+  RunOptions unwritten = options;
+  unwritten.write = false;
   auto work = [&](bool main_thread) {
     for (int ti; (ti = take(main_thread)) >= 0;) {
       const Task& t = tasks[ti];
-      complete(ti, run_model(cases[t.case_index], t.model, options));
+      const bool written =
+          options.n_written < 0 || static_cast<long>(t.case_index) < options.n_written;
+      complete(ti, run_model(cases[t.case_index], t.model, written ? options : unwritten));
     }
   };
   const int n_threads = options.n_threads > 0 ? options.n_threads : 2;
@@ -601,6 +616,11 @@ std::string summary_json(const CaseRun& run) {
       .value(c.dpd.matrix_model == dpd::MatrixConfig::Model::wlc_pow ? "wlc_pow" : "neo_hookean");
   w.key("wall_seconds").value(run.wall_seconds);
   w.key("elapsed_seconds").value(run.elapsed_seconds);
+  double cpu = 0.0;
+  for (const auto& r : run.runs)
+    if (r.reused_from.empty())
+      cpu += r.cpu_seconds;
+  w.key("cpu_seconds").value(cpu);
   w.key("models").begin_object();
   for (const auto& r : run.runs) {
     w.key(to_string(r.model)).begin_object();
@@ -610,6 +630,7 @@ std::string summary_json(const CaseRun& run) {
     w.key("csv").value(r.table.rows.empty() ? "" : to_string(r.model) + ".csv");
     // A reused result cost this case nothing; its own run's time is kept beside it.
     w.key("wall_seconds").value(r.reused_from.empty() ? r.wall_seconds : 0.0);
+    w.key("cpu_seconds").value(r.reused_from.empty() ? r.cpu_seconds : 0.0);
     if (!r.reused_from.empty()) {
       w.key("reused_from").value(r.reused_from);
       w.key("original_wall_seconds").value(r.wall_seconds);

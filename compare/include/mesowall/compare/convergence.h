@@ -78,10 +78,12 @@ struct WorkPoint {
   double value = 0.0;    ///< its value
   long n_unknowns = 0;   ///< particles or DoFs
   double wall_seconds = 0.0;
-  double error = 0.0; ///< max over the compared quantities of the max error along the path
+  double cpu_seconds = 0.0; ///< CPU time of the (single-threaded) run: its idle-core wall time
+  double error = 0.0;       ///< max over the compared quantities of the max error along the path
 };
 
-/// Writes points as CSV (series,parameter,value,n,wall_s,error) for plot_work_precision.py.
+/// Writes points as CSV (series,parameter,value,n,wall_s,cpu_s,error) for
+/// plot_work_precision.py.
 void write_work_precision_csv(const std::vector<WorkPoint>& points, const std::string& path);
 /// Reads such a CSV back (throws std::runtime_error if unreadable).
 std::vector<WorkPoint> read_work_precision_csv(const std::string& path);
@@ -116,8 +118,8 @@ struct StudyPlan {
 };
 
 /// The level offset of a DPD study: the coarsest level has l0 · 2^shift (shift >= 0) so that it
-/// has a few hundred particles; levels at and above `shift` use the case's l0 with refinement
-/// level − shift.
+/// has at most about 150 matrix particles; levels at and above `shift` use the case's l0 with
+/// refinement level − shift (level `shift` is the case itself, and reuses its run in verify).
 int dpd_coarsening_shift(const Case& c);
 
 /// The variants of the DPD and FE refinement studies (and the work-precision series) of a case.

@@ -28,6 +28,7 @@ Table read_csv_table(const std::string& path);
 struct ModelRun {
   std::string model;         ///< "dpd", "membrane", ...
   double wall_seconds = 0.0; ///< NaN if unknown
+  double cpu_seconds = 0.0;  ///< CPU time of the run (NaN if unknown)
   long size = 0;             ///< particles or DoFs (0 if not applicable)
 };
 
@@ -37,7 +38,17 @@ struct ErrorRow {
   double max_error = 0.0; ///< relative (or relative to the range, see by_range)
   bool by_range = false;  ///< normalised by the reference's range (forces)
   double tolerance = 0.0; ///< goal, if the verification states one (0: none)
+  /// Goal met (only meaningful with a tolerance): max_error <= tolerance.
+  bool pass() const { return tolerance > 0 && max_error <= tolerance; }
 };
+
+/// The goal of issue 4 for one error row (0: none): DPD against the membrane (GOH or its own
+/// Cauchy-Born limit) at the paper's resolution: two-fibre tube lambda_theta 1 %, lambda_z 2.5 %;
+/// sheet lambda_x, lambda_y 2 %; four-fibre tube outer diameter 2 %, axial force 5 % of its range.
+/// FE against the thick wall (sheets: against the membrane, exact for their homogeneous state)
+/// 0.5 % on every quantity.
+double error_goal(const Case& c, const std::string& model, const std::string& reference,
+                  const std::string& quantity);
 
 /// Error decomposition of one DPD curve (SPEC §4.3): discretization = DPD vs its Cauchy-Born
 /// membrane, model form = Cauchy-Born vs GOH membrane, total = DPD vs GOH membrane.
@@ -55,20 +66,27 @@ struct CaseReport {
   std::vector<DecompositionRow> decomposition;
   /// Calibration (wlc_pow cases): k_a, l_max/l0 before -> after and the remaining error.
   std::optional<std::map<std::string, double>> calibration;
-  double wall_seconds = 0.0; ///< total time spent on the case (NaN if unknown)
+  double wall_seconds = 0.0;    ///< sum of the case's model run times (NaN if unknown)
+  double elapsed_seconds = 0.0; ///< first model start to outputs written (NaN if unknown)
+  double cpu_seconds = 0.0;     ///< sum of the case's model CPU times (NaN if unknown)
 };
 
 /// The whole report.
 struct ReportData {
   std::string title = "mesowall verification report";
   std::vector<CaseReport> cases;
-  std::vector<ConvergenceStudy> convergence; ///< DPD and FE studies (their CSVs in DIR)
-  std::vector<std::string> notes;            ///< free lines shown at the top
+  std::vector<ConvergenceStudy> convergence;  ///< DPD and FE studies (their CSVs in DIR)
+  std::vector<std::string> convergence_files; ///< the CSV of each study (relative to DIR)
+  /// Work-precision points per representative case (DIR/work_precision_<case>.csv).
+  std::vector<std::pair<std::string, std::vector<WorkPoint>>> work_precision;
+  std::vector<std::string> notes; ///< free lines shown at the top
+  std::string peel_section;       ///< markdown of the peel tests (peel_report_section), if any
   double total_seconds = 0.0;
 };
 
-/// Errors of every model against the GOH membrane and against the Cauchy-Born membrane (those
-/// present in `tables`, keyed by model name), on compared_quantities(c).
+/// Errors of every model against the GOH membrane, of the DPD against the Cauchy-Born membrane
+/// and of the FE against the thick wall (those present in `tables`, keyed by model name), on
+/// compared_quantities(c), with their goals (error_goal()).
 std::vector<ErrorRow> case_errors(const Case& c, const std::map<std::string, Table>& tables);
 
 /// The decomposition rows of one DPD table, given its Cauchy-Born and GOH membrane tables.

@@ -24,6 +24,9 @@ struct ModelResult {
   std::string message;
   Table table; ///< in the output contract (load column first)
   double wall_seconds = 0.0;
+  /// CPU time of the thread that ran the model (all models are single-threaded here): the cost
+  /// on an idle core, independent of how loaded the machine was.
+  double cpu_seconds = 0.0;
   long n_particles = 0;        ///< DPD (or the Cauchy-Born patch): particles
   long n_dofs = 0;             ///< FE: displacement DoFs
   long n_cells = 0;            ///< FE: active cells
