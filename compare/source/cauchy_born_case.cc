@@ -2,6 +2,7 @@
 /// @brief The membrane equations of a case with any membrane law (GOH or Cauchy-Born).
 
 #include "mesowall/compare/cauchy_born.h"
+#include "mesowall/compare/runner.h"
 
 #include <stdexcept>
 
@@ -14,28 +15,26 @@ continuum::GohMembraneLaw goh_membrane_law(const Case& c) {
 }
 
 Table case_membrane_table(const Case& c, const continuum::MembraneLaw& law) {
+  // The same sweeps and the same output contract as the runner's membrane and cauchy_born models
+  // (runner.cc): axial-force loads are end-ring forces of the open tube, as in the DPD run; the
+  // reported axial force is made the closed-vessel one by to_output_contract() when the case asks.
   const double H = c.geometry.thickness;
   Table t;
   const auto loads = c.loads();
   if (!c.is_tube()) {
     t = continuum::sweep_sheet(law, c.geometry.width, c.geometry.length, H, loads);
   } else if (c.loading.protocol == Protocol::pressure) {
-    t = continuum::sweep_tube_pressure(law, c.geometry.radius, H, loads,
-                                       c.loading.axial_stretch > 0.0 ? c.loading.axial_stretch
-                                                                     : 0.0,
-                                       c.loading.closed_vessel_axial_force);
+    t = continuum::sweep_tube_pressure(
+        law, c.geometry.radius, H, loads,
+        c.loading.axial_stretch > 0.0 ? c.loading.axial_stretch : 0.0, false);
   } else if (c.loading.protocol == Protocol::axial_force) {
     t = continuum::sweep_tube_axial_force(law, c.geometry.radius, H, c.loading.fixed_pressure_kPa,
-                                          loads, c.loading.closed_vessel_axial_force);
+                                          loads, false);
   } else {
     throw std::invalid_argument("case_membrane_table: case '" + c.name +
                                 "': edge-force protocol on a tube");
   }
-  // Load column in the case's output unit.
-  t.columns[0] = c.load_column();
-  for (auto& r : t.rows)
-    r[0] = c.load_in_output_unit(r[0]);
-  return t;
+  return to_output_contract(c, Model::membrane, std::move(t));
 }
 
 std::vector<std::pair<std::string, bool>> compared_quantities(const Case& c) {

@@ -83,8 +83,10 @@ continuum::GohMembraneLaw goh_membrane_law(const Case& c);
 /// The membrane equations (SPEC §4.1) of a case solved with any law along the case's load path:
 /// open or fixed-λz pressure sweep, axial-force sweep at the case's fixed pressure, or the sheet
 /// with equal edge forces. First column c.load_column() (P_kPa, P_mmHg or F_mN), then the
-/// membrane sweep's columns (continuum/membrane.h). Axial forces are closed-vessel forces when
-/// the case asks for them (loading.closed_vessel_axial_force).
+/// membrane sweep's columns (continuum/membrane.h), in the runner's output contract (exactly the
+/// membrane.csv / cauchy_born.csv of `mesowall run`): axial-force loads are end-ring forces of the
+/// open tube (as in the DPD run); the axial_force_mN column is the closed-vessel force when the
+/// case asks for it (loading.closed_vessel_axial_force).
 Table case_membrane_table(const Case& c, const continuum::MembraneLaw& law);
 
 /// The quantities compared for a case, with whether each is normalised by its range (forces)
