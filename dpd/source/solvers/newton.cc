@@ -3,6 +3,7 @@
 #include <mesowall/dpd/terms/luminal_pressure.h>
 #include <mesowall/dpd/terms/term_geometry.h>
 
+#include <Eigen/OrderingMethods>
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseLU>
 
@@ -81,6 +82,55 @@ void add_pressure_jacobian(const LuminalPressure& term, const WallMesh& mesh, co
   }
 }
 
+/// Right-preconditioned BiCGSTAB for A x = b with the factorized preconditioner M (an LDLT of
+/// the symmetric part of A). Returns true when |b - A x| <= tol |b| within max_it iterations.
+template <class Matrix, class Preconditioner>
+bool bicgstab(const Matrix& A, const Preconditioner& M, const Eigen::VectorXd& b,
+              Eigen::VectorXd& x, double tol, int max_it, int* n_it) {
+  const double bn = b.norm();
+  x = M.solve(b);
+  if (bn == 0.0 || !x.allFinite())
+    return bn == 0.0;
+  Eigen::VectorXd r = b - A * x;
+  const Eigen::VectorXd r0 = r;
+  Eigen::VectorXd p = Eigen::VectorXd::Zero(b.size()), v = p, y, z, sv, t;
+  double rho = 1.0, alpha = 1.0, omega = 1.0;
+  for (int i = 0; i < max_it; ++i) {
+    if (n_it)
+      *n_it = i;
+    if (r.norm() <= tol * bn)
+      return true;
+    const double rho_new = r0.dot(r);
+    if (rho_new == 0.0 || omega == 0.0)
+      return false;
+    const double beta = (rho_new / rho) * (alpha / omega);
+    p = r + beta * (p - omega * v);
+    y = M.solve(p);
+    v = A * y;
+    const double r0v = r0.dot(v);
+    if (r0v == 0.0)
+      return false;
+    alpha = rho_new / r0v;
+    sv = r - alpha * v;
+    if (sv.norm() <= tol * bn) {
+      x += alpha * y;
+      return x.allFinite();
+    }
+    z = M.solve(sv);
+    t = A * z;
+    const double tt = t.squaredNorm();
+    if (tt == 0.0)
+      return false;
+    omega = t.dot(sv) / tt;
+    x += alpha * y + omega * z;
+    r = sv - omega * t;
+    rho = rho_new;
+    if (!x.allFinite())
+      return false;
+  }
+  return r.norm() <= tol * bn;
+}
+
 } // namespace
 
 SolveReport NewtonSolver::solve(Scene& scene, const Constraints& constraints) {
@@ -125,7 +175,10 @@ SolveReport NewtonSolver::solve(Scene& scene, const Constraints& constraints) {
   Triplets reduced;
   SpMat K(n_free, n_free), Ks(n_free, n_free), shift(n_free, n_free);
   shift.setIdentity();
-  Eigen::SimplicialLDLT<SpMat> ldlt;
+  Eigen::SimplicialLDLT<SpMat> ldlt, ldlt_pre;
+  SpMat Sym;
+  bool sym_analyzed = false;
+  Eigen::Index last_sym_nnz = -1;
   Eigen::SparseLU<SpMat, Eigen::COLAMDOrdering<int>> lu;
   Eigen::VectorXd rhs(n_free), dx(n_free);
   Positions x0(3, n), ftrial(3, n);
@@ -180,6 +233,26 @@ SolveReport NewtonSolver::solve(Scene& scene, const Constraints& constraints) {
     for (int attempt = 0; attempt < 30; ++attempt) {
       Ks = mu > 0.0 ? SpMat(K + mu * shift) : K;
       if (!symmetric) {
+        // Fast path: BiCGSTAB on the full tangent, preconditioned by the LDLT of its symmetric
+        // part (a few times cheaper than SparseLU on a tube, whose periodic seam fills the LU).
+        {
+          Sym = SpMat(0.5 * (Ks + SpMat(Ks.transpose())));
+          if (!sym_analyzed || Sym.nonZeros() != last_sym_nnz) {
+            ldlt_pre.analyzePattern(Sym);
+            sym_analyzed = true;
+            last_sym_nnz = Sym.nonZeros();
+          }
+          ldlt_pre.factorize(Sym);
+          ++report.n_factorizations;
+          int n_it = 0;
+          if (ldlt_pre.info() == Eigen::Success &&
+              ldlt_pre.vectorD().cwiseAbs().minCoeff() > 1e-14 * diag_scale &&
+              bicgstab(Ks, ldlt_pre, rhs, dx, 1e-11, 100, &n_it) && dx.allFinite() &&
+              (plain || dx.dot(rhs) > 0.0)) {
+            factored = true;
+            break;
+          }
+        }
         if (!lu_analyzed || Ks.nonZeros() != last_lu_nnz) {
           lu.analyzePattern(Ks);
           lu_analyzed = true;

@@ -1,0 +1,47 @@
+/// @file test_verify_dpd.cc
+/// @brief Automatic verification of the DPD quasi-static runs on the paper's cases (issue 4):
+/// DPD against the GOH membrane (neo_hookean matrix, whose Cauchy-Born membrane is the GOH one)
+/// and against the Cauchy-Born membrane of its own lattice (wlc_pow), at the paper's resolutions.
+/// The references are independent computations (the continuum membrane equations with the GOH
+/// law or with the lattice's homogenized law), never the DPD code. The fast checks are here; the
+/// alpha = 40/50 deg tubes, the 4x-particle tubes and the four-fibre tubes are in
+/// test_long_verify_dpd.cc. docs/dpd-quasi-static.md gives the measured figures.
+
+#include "verify_support.h"
+
+using namespace mesowall;
+using namespace mesowall::compare;
+using namespace mesowall::compare::verify;
+
+// Tube, alpha = 30 deg, neo_hookean, 0-20 kPa, paper resolution (table 1: 520 particles).
+// Goals: lambda_theta <= 1 %, lambda_z <= 2.5 % (lambda_z is ~13x as sensitive as lambda_theta
+// to the geometric error of the 20-sided polygon: docs/dpd-quasi-static.md).
+TEST(VerifyDpdTube, Alpha30NeoHookeanAgainstGohMembrane) {
+  const Errors e = tube_errors(load_case("tube_a30_neo_hookean"), Model::membrane);
+  EXPECT_LE(e.lambda_theta, 0.01);
+  EXPECT_LE(e.lambda_z, 0.025);
+}
+
+// Tube, alpha = 30 deg, wlc_pow, against the Cauchy-Born membrane of its lattice.
+TEST(VerifyDpdTube, Alpha30WlcPowAgainstCauchyBorn) {
+  const Errors e = tube_errors(load_case("tube_a30_wlc_pow"), Model::cauchy_born);
+  EXPECT_LE(e.lambda_theta, 0.01);
+  EXPECT_LE(e.lambda_z, 0.025);
+}
+
+// Sheets, each alpha: max relative difference in lambda_x, lambda_y <= 2 % up to 100 mN.
+TEST(VerifyDpdSheet, EachAlphaBothMatrices) {
+  for (const char* name : {"sheet_a30_neo_hookean", "sheet_a40_neo_hookean", "sheet_a30_wlc_pow",
+                           "sheet_a40_wlc_pow"}) {
+    const Case c = load_case(name);
+    const Model reference = c.dpd.matrix_model == dpd::MatrixConfig::Model::neo_hookean
+                                ? Model::membrane
+                                : Model::cauchy_born;
+    const ModelResult dpd = run_ok(c, Model::dpd), ref = run_ok(c, reference);
+    const double ex = max_relative(dpd.table, ref.table, "lambda_x");
+    const double ey = max_relative(dpd.table, ref.table, "lambda_y");
+    report(name, to_string(reference), dpd, {{"lambda_x", ex}, {"lambda_y", ey}});
+    EXPECT_LE(ex, 0.02) << name;
+    EXPECT_LE(ey, 0.02) << name;
+  }
+}
