@@ -631,7 +631,7 @@ PeelCaseRun run_peel_case(const PeelCase& c, const PeelCaseOptions& o) {
 
 std::string peel_report_section(const std::string& dir, const std::vector<PeelCase>& cases) {
   std::ostringstream md;
-  md << "## Peel tests (figures 7-8)\n\n";
+  // no heading: the report writes "## Peel tests" above this section
   if (cases.empty()) {
     md << "No peel case.\n";
     return md.str();

@@ -77,7 +77,8 @@ PeelCaseRun run_peel_case(const PeelCase& c, const PeelCaseOptions& options = {}
 /// [a0 + 0.2 L, a0 + 0.8 L] with a0 the first and L the span of the table's delamination lengths.
 double steady_peel_force(const mesowall::Table& table);
 
-/// Markdown section "Peel tests (figures 7-8)" of the verification report from the case folders
+/// Markdown body (no heading; the report adds "## Peel tests") of the peel section of the
+/// verification report, from the case folders
 /// in dir (summary.json written by run_peel_case): per figure and variant the ensemble-mean
 /// steady peel force with its seed-to-seed spread, the energy-balance value G/2, the energy-audit
 /// error, the wall times, the figures' claims (30 deg above 60 deg; doubled k_mm raises the
