@@ -168,14 +168,22 @@ double max_difference(const Table& a, const Table& b, const std::string& q, bool
       return nan;
     // a must cover the reference's whole load path: a run that stopped early (e.g. a DPD run that
     // did not converge at some load) has no error over the path, it is not a small one.
-    double b_lo = std::numeric_limits<double>::infinity(), b_hi = -b_lo;
-    for (const auto& row : b.rows)
-      if (std::isfinite(row[0])) {
-        b_lo = std::min(b_lo, row[0]);
-        b_hi = std::max(b_hi, row[0]);
-      }
+    // (Rows count where the load and the quantity are both finite.)
+    auto load_range = [&q](const Table& t, double& lo, double& hi) {
+      const auto iq = static_cast<std::size_t>(t.find(q));
+      lo = std::numeric_limits<double>::infinity();
+      hi = -lo;
+      for (const auto& row : t.rows)
+        if (std::isfinite(row[0]) && std::isfinite(row[iq])) {
+          lo = std::min(lo, row[0]);
+          hi = std::max(hi, row[0]);
+        }
+    };
+    double a_lo, a_hi, b_lo, b_hi;
+    load_range(a, a_lo, a_hi);
+    load_range(b, b_lo, b_hi);
     const double slack = 1e-9 * std::max(1.0, std::abs(b_hi) + std::abs(b_lo));
-    if (d.load_min > b_lo + slack || d.load_max < b_hi - slack)
+    if (a_lo > b_lo + slack || a_hi < b_hi - slack)
       return nan;
     if (!by_range)
       return e->max_rel;
