@@ -269,7 +269,14 @@ DpdRun run_quasi_static(Scene& scene, const RunOptions& options) {
           if (std::abs(err) <=
               options.force_tolerance * std::max(std::abs(load.axial_force_mN), force_tol_scale))
             break;
-          next.axial_force_mN = applied.axial_force_mN - err;
+          // Secant on the end-ring force (fixed point for the first correction).
+          const double fa = applied.axial_force_mN;
+          double slope = 1.0; // d(end force)/d(section force)
+          if (std::isfinite(e_prev) && std::abs(t - m_prev) > 1e-14 * (1.0 + std::abs(t)))
+            slope = (fa - e_prev) / (t - m_prev);
+          e_prev = fa;
+          m_prev = t;
+          next.axial_force_mN = fa - slope * err;
         }
         const LoadStepOutcome more = solve_load_step(
             scene, *solver, apply, applied, next, static_cast<int>(k), options.max_cuts, verbose);
