@@ -690,25 +690,26 @@ bool Solid::newton(int& iterations, std::string& reason) {
       return false;
     }
     ++iterations;
-    // Linear solve (bordered for the axial mode).
-    if (m.use_direct) {
-      m.direct = std::make_unique<TrilinosWrappers::SolverDirect>(
-          m.direct_control, TrilinosWrappers::SolverDirect::AdditionalData(false, "Amesos_Mumps"));
-      m.direct->initialize(m.matrix);
-    } else {
-      m.amg = std::make_unique<TrilinosWrappers::PreconditionAMG>();
-      TrilinosWrappers::PreconditionAMG::AdditionalData data;
-      data.elliptic = true;
-      data.higher_order_elements = m.options.degree > 1;
-      data.smoother_sweeps = 2;
-      data.aggregation_threshold = 0.02;
-      std::vector<std::vector<bool>> modes;
-      DoFTools::extract_constant_modes(m.dof_handler, ComponentMask(3, true), modes);
-      data.constant_modes = modes;
-      m.amg->initialize(m.matrix, data);
-    }
     double d_delta = 0;
     try {
+      // Linear solve (bordered for the axial mode).
+      if (m.use_direct) {
+        m.direct = std::make_unique<TrilinosWrappers::SolverDirect>(
+            m.direct_control,
+            TrilinosWrappers::SolverDirect::AdditionalData(false, "Amesos_Mumps"));
+        m.direct->initialize(m.matrix);
+      } else {
+        m.amg = std::make_unique<TrilinosWrappers::PreconditionAMG>();
+        TrilinosWrappers::PreconditionAMG::AdditionalData data;
+        data.elliptic = true;
+        data.higher_order_elements = m.options.degree > 1;
+        data.smoother_sweeps = 2;
+        data.aggregation_threshold = 0.02;
+        std::vector<std::vector<bool>> modes;
+        DoFTools::extract_constant_modes(m.dof_handler, ComponentMask(3, true), modes);
+        data.constant_modes = modes;
+        m.amg->initialize(m.matrix, data);
+      }
       m.solve_linear(m.x1, m.rhs);
       if (has_axial) {
         m.solve_linear(m.x2, m.b);
@@ -740,6 +741,8 @@ bool Solid::newton(int& iterations, std::string& reason) {
       dx_ghost = m.x2;
       m.cell_increments(dx_ghost);
     } catch (const std::exception& e) {
+      // A failed factorization (e.g. a numerically singular tangent at a bad trial state) is a
+      // failed Newton solve: the load step is cut.
       reason = std::string("linear solver failed: ") + e.what();
       return false;
     }
