@@ -44,7 +44,7 @@ double rel(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
 }
 
 const std::vector<std::pair<double, double>> stretches{
-    {1.0, 1.0},  {1.05, 1.0}, {1.0, 1.05}, {1.3, 0.9}, {0.9, 1.3}, {1.2, 1.2},
+    {1.0, 1.0},  {1.05, 1.0}, {1.0, 1.05}, {1.3, 0.9},  {0.9, 1.3},  {1.2, 1.2},
     {1.6, 0.85}, {0.8, 0.8},  {1.1, 1.25}, {1.45, 1.1}, {0.95, 1.02}};
 
 } // namespace
@@ -54,16 +54,28 @@ TEST(CauchyBornMembrane, NeoHookeanLatticeIsTheGohMembraneOnTubes) {
     const Case c = tube_case(alpha, dpd::MatrixConfig::Model::neo_hookean);
     const CauchyBornMembrane cb(c);
     const auto goh = goh_membrane_law(c);
+    int compared = 0;
     for (auto [l1, l2] : stretches) {
       const Eigen::Vector2d a = cb.tensions(l1, l2), b = goh.tensions(l1, l2);
       if (l1 == 1.0 && l2 == 1.0) {
         EXPECT_LT(a.norm(), 1e-9) << "stress-free reference, alpha " << alpha;
         continue;
       }
-      EXPECT_LT(rel(a, b), 1e-6) << "alpha " << alpha << " l = (" << l1 << ", " << l2
-                                 << "): CB " << a.transpose() << " GOH " << b.transpose();
+      // The DPD fibre springs cap the exponent k2 (λ² − 1)² at 300 (overflow guard of
+      // dpd/terms/fibre_springs, forces < 1e135 mN); beyond it the lattice is deliberately not
+      // the GOH law. The diagonal fibres at ±α from the axis (l2): λ² = l1² sin²α + l2² cos²α.
+      const double sa = std::sin(alpha * M_PI / 180.0), ca = std::cos(alpha * M_PI / 180.0);
+      const double e = l1 * l1 * sa * sa + l2 * l2 * ca * ca - 1.0;
+      if (c.material.diagonal.k2 * e * e > 300.0) {
+        EXPECT_TRUE(std::isfinite(a.norm())) << "alpha " << alpha;
+        continue;
+      }
+      ++compared;
+      EXPECT_LT(rel(a, b), 1e-6) << "alpha " << alpha << " l = (" << l1 << ", " << l2 << "): CB "
+                                 << a.transpose() << " GOH " << b.transpose();
       EXPECT_NEAR(cb.thickness(l1, l2), goh.thickness(l1, l2), 1e-12);
     }
+    EXPECT_GE(compared, 8) << "alpha " << alpha;
   }
 }
 
@@ -99,6 +111,24 @@ TEST(CauchyBornMembrane, FourFibreNeoHookeanLatticeIsTheGohMembrane) {
       continue;
     EXPECT_LT(rel(cb.tensions(l1, l2), goh.tensions(l1, l2)), 1e-6)
         << "l = (" << l1 << ", " << l2 << ")";
+  }
+  // The paper's four-fibre matrix (table 3: wlc_pow, k_a = 0, l_max/l0 = 2) on the same lattice:
+  // independent of the patch size, stress-free at F = I.
+  Case w = c;
+  w.dpd.matrix_model = dpd::MatrixConfig::Model::wlc_pow;
+  w.dpd.k_a = 0.0;
+  w.dpd.l_max_ratio = 2.0;
+  CauchyBornOptions small, big;
+  small.window_periods = 1;
+  big.window_periods = 5;
+  const CauchyBornMembrane a(w, small), b(w, big);
+  EXPECT_GT(b.n_particles(), 2 * a.n_particles());
+  EXPECT_LT(a.tensions(1.0, 1.0).norm(), 1e-9);
+  for (auto [l1, l2] : stretches) {
+    if (l1 == 1.0 && l2 == 1.0)
+      continue;
+    EXPECT_LT(rel(a.tensions(l1, l2), b.tensions(l1, l2)), 1e-6)
+        << "wlc_pow l = (" << l1 << ", " << l2 << ")";
   }
 }
 
