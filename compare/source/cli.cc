@@ -229,7 +229,8 @@ int cmd_verify(const Args& a, std::ostream& out, std::ostream& err) {
     for (std::size_t k : representative_cases(cases)) {
       StudyOptions so;
       so.dpd_levels = a.levels;
-      so.fe_levels = 3;
+      so.fe_levels = 3;             // Q1: levels 0, 1, 2
+      so.fe_levels_high_degree = 2; // Q2: levels 0, 1 (level 2 costs minutes per case)
       so.fe_degrees = {1, 2};
       so.dpd_tolerances = {1e-2, 1e-4, 1e-6, cases[k].dpd.force_tolerance};
       std::sort(so.dpd_tolerances.begin(), so.dpd_tolerances.end());
@@ -336,7 +337,7 @@ int cmd_convergence(const Args& a, std::ostream& out, std::ostream& err) {
   const auto t0 = std::chrono::steady_clock::now();
   StudyOptions so;
   so.dpd_levels = a.levels;
-  so.fe_levels = std::min(a.levels, 4);
+  so.fe_levels = std::min(a.levels, 3);
   so.fe_degrees = {c.continuum.fe_degree};
   so.dpd = a.models.empty();
   so.fe = a.models.empty();

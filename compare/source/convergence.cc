@@ -314,7 +314,10 @@ StudyPlan plan_study(const Case& c, const StudyOptions& options) {
   }
   if (options.fe)
     for (int d : options.fe_degrees)
-      for (int r = 0; r < options.fe_levels; ++r) {
+      for (int r = 0;
+           r < (d >= 2 && options.fe_levels_high_degree >= 0 ? options.fe_levels_high_degree
+                                                             : options.fe_levels);
+           ++r) {
         Case v = c;
         v.name = c.name + "-fe-q" + std::to_string(d) + "-l" + std::to_string(r);
         v.models = {Model::fe, fref};

@@ -463,17 +463,19 @@ std::vector<CaseRun> run_cases(const std::vector<Case>& cases, const RunOptions&
     }
   }
   // Expected cost: DPD and FE first (long), the algebraic references last.
+  // Order: the algebraic references first (milliseconds; they let cases complete early), then
+  // the DPD (long); the FE has its own queue on the main thread.
   auto cost_rank = [](Model m) {
     switch (m) {
-    case Model::dpd:
+    case Model::membrane:
       return 0;
-    case Model::fe:
+    case Model::thickwall:
       return 1;
     case Model::cauchy_born:
       return 2;
-    case Model::thickwall:
+    case Model::fe:
       return 3;
-    case Model::membrane:
+    case Model::dpd:
       return 4;
     }
     return 5;

@@ -90,8 +90,11 @@ std::vector<WorkPoint> read_work_precision_csv(const std::string& path);
 
 /// What a refinement / work-precision study of one case varies.
 struct StudyOptions {
-  int dpd_levels = 4;                 ///< DPD levels, each about 4x the particles
-  int fe_levels = 3;                  ///< FE refinement levels (0, 1, ...)
+  int dpd_levels = 4; ///< DPD levels, each about 4x the particles
+  int fe_levels = 3;  ///< FE refinement levels (0, 1, ...) of degree 1
+  /// FE levels of degree >= 2 (each level costs about 8x the previous; Q2 level 2 of a tube is
+  /// minutes); negative: fe_levels.
+  int fe_levels_high_degree = -1;
   std::vector<int> fe_degrees{2};     ///< FE degrees studied (work precision: {1, 2})
   std::vector<double> dpd_tolerances; ///< DPD force tolerances (work precision), at level 0
   bool dpd = true, fe = true;         ///< which studies

@@ -88,9 +88,10 @@ Table to_output_contract(const Case& c, Model m, Table raw);
 /// a temporary name and renamed into place). Throws std::runtime_error only for I/O failures.
 CaseRun run_case(const Case& c, const RunOptions& options = {});
 
-/// Runs several cases with options.n_threads threads: every (case, model) is a task; tasks are
-/// started longest-expected first (DPD, FE, Cauchy-Born, thick wall, membrane); the FE tasks run on
-/// the calling thread (deal.II/MPI), the others on any thread. A continuum model (membrane, thick
+/// Runs several cases with options.n_threads threads: every (case, model) is a task; the cheap
+/// algebraic references (membrane, thick wall, Cauchy-Born) start first, then the DPD runs
+/// longest-expected first; the FE tasks run on the calling thread (deal.II/MPI) before it helps
+/// with the rest, the others on any thread. A continuum model (membrane, thick
 /// wall, FE, Cauchy-Born) whose inputs equal those of an earlier case (e.g. the neo_hookean and
 /// wlc_pow variants of a tube share every continuum reference; a study variant equal to the
 /// case itself) is run once and its result reused (ModelResult::reused_from). Each case is compared
