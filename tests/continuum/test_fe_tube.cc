@@ -114,6 +114,7 @@ TEST(FeTube, TwoFibreStretchedTubeConvergesToThickWallUnderRefinement) {
   s.lambda_z = 1.0;
   s.loads = {4.0, 8.0};
   s.n_circumferential0 = 2; // coarse in θ: errors well above the round-off floor (~1e-7)
+  s.bulk_ratio = 1e6; // K = 1e6 μ, 2e6 μ (extrapolated): MUMPS found K = 2e7 μ singular at level 2
   std::vector<double> h;
   const std::vector<double> e = run_levels(s, 3, h);
   const double expected = 3.0;
