@@ -355,7 +355,8 @@ std::string progress_line(const Case& c, const ModelResult& r) {
 }
 
 /// Pairs, total time and (if asked) the outputs of a case whose models have all run.
-void finish_case(CaseRun& out, const RunOptions& options, bool write) {
+void finish_case(CaseRun& out, const RunOptions& options, bool write,
+                 std::chrono::steady_clock::time_point started) {
   for (std::size_t i = 0; i < out.runs.size(); ++i)
     for (std::size_t j = i + 1; j < out.runs.size(); ++j) {
       const auto& b = out.runs[i];
@@ -376,6 +377,7 @@ void finish_case(CaseRun& out, const RunOptions& options, bool write) {
   for (const auto& r : out.runs)
     if (r.reused_from.empty())
       out.wall_seconds += r.wall_seconds;
+  out.elapsed_seconds = seconds_since(started); // before summary.json is written
   if (options.write && write) {
     out.output_dir = write_case_outputs(out, options.out_dir);
   } else if (options.write) { // a case that is not written: drop its staged DPD VTK series
@@ -428,8 +430,7 @@ CaseRun run_case(const Case& c, const RunOptions& options) {
       options.progress(progress_line(c, r));
     out.runs.push_back(std::move(r));
   }
-  finish_case(out, options, true);
-  out.elapsed_seconds = seconds_since(t0);
+  finish_case(out, options, true, t0);
   return out;
 }
 
@@ -538,7 +539,7 @@ std::vector<CaseRun> run_cases(const std::vector<Case>& cases, const RunOptions&
     for (std::size_t k : finished) {
       try {
         finish_case(runs[k], options,
-                    options.n_written < 0 || static_cast<long>(k) < options.n_written);
+                    options.n_written < 0 || static_cast<long>(k) < options.n_written, started[k]);
       } catch (...) {
         std::lock_guard<std::mutex> lock(mutex);
         if (!failure)
@@ -596,7 +597,8 @@ std::vector<CaseRun> run_cases(const std::vector<Case>& cases, const RunOptions&
   for (std::size_t k = 0; k < cases.size(); ++k)
     if (runs[k].runs.empty()) {
       finish_case(runs[k], options,
-                  options.n_written < 0 || static_cast<long>(k) < options.n_written);
+                  options.n_written < 0 || static_cast<long>(k) < options.n_written,
+                  std::chrono::steady_clock::now());
       if (on_case)
         on_case(runs[k]);
     }
