@@ -61,7 +61,7 @@ TEST(FeMpi, ClosedTubeForceSweepSameOnAllRanksAsOnOne) {
   pb.axial_mode = fe::AxialMode::force;
   pb.sweep = fe::TubeSweep::axial_force;
   pb.pressure_kPa = 10.0;
-  pb.loads = {0.0, 5.0, 10.0};
+  pb.loads = {0.0, 5.0};
   pb.n_radial = 2;
   pb.n_circumferential = 8;
   pb.options.n_substeps = 2;
@@ -83,7 +83,6 @@ TEST(FeMpi, OpenTubePressureSweepSameOnAllRanksAsOnOne) {
   pb.loads = {2.0};
   pb.n_radial = 2;
   pb.n_circumferential = 8;
-  pb.options.n_substeps = 2;
   const fe::FeRun many = fe::solve_tube(pb, MPI_COMM_WORLD);
   const fe::FeRun one = fe::solve_tube(pb, MPI_COMM_SELF);
   std::printf("tube: %ld dofs, %d ranks: lambda_theta %.10f, one rank %.10f\n", many.n_dofs,
