@@ -293,7 +293,9 @@ TEST(RunCases, ConcurrentEqualsSequentialAndReusesEqualInputs) {
     ASSERT_EQ(x->table.rows.size(), y->table.rows.size());
     for (std::size_t i = 0; i < x->table.rows.size(); ++i)
       for (std::size_t j = 0; j < x->table.columns.size(); ++j)
-        EXPECT_EQ(x->table.rows[i][j], y->table.rows[i][j]) << to_string(m); // deterministic
+        if (!(std::isnan(x->table.rows[i][j]) && std::isnan(y->table.rows[i][j])))
+          EXPECT_EQ(x->table.rows[i][j], y->table.rows[i][j]) // deterministic
+              << to_string(m) << " " << x->table.columns[j];
   }
   // b's membrane and thick wall are a's (same inputs).
   EXPECT_EQ(runs[1].find(Model::membrane)->reused_from, "cli_tube");
