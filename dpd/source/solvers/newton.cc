@@ -7,6 +7,7 @@
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseLU>
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <sstream>
@@ -17,6 +18,25 @@ namespace {
 
 using terms::cross_matrix;
 using terms::push_block;
+
+/// The sparsity pattern of a compressed matrix (outer starts and inner indices). A symbolic
+/// factorization may be reused only for a matrix with exactly this pattern: tension-only fibres
+/// going slack and taut change the pattern without changing the number of non-zeros, and a
+/// factorize() on a stale analysis writes out of bounds.
+struct SparsityPattern {
+  std::vector<int> outer, inner;
+  template <class M> bool matches(const M& a) const {
+    if (outer.size() != static_cast<std::size_t>(a.outerSize() + 1) ||
+        inner.size() != static_cast<std::size_t>(a.nonZeros()))
+      return false;
+    return std::equal(outer.begin(), outer.end(), a.outerIndexPtr()) &&
+           std::equal(inner.begin(), inner.end(), a.innerIndexPtr());
+  }
+  template <class M> void assign(const M& a) {
+    outer.assign(a.outerIndexPtr(), a.outerIndexPtr() + a.outerSize() + 1);
+    inner.assign(a.innerIndexPtr(), a.innerIndexPtr() + a.nonZeros());
+  }
+};
 
 /// Force-residual 2-norm over the free DOFs of f.
 double free_norm(const Positions& f, const Constraints& c) {
@@ -178,7 +198,7 @@ SolveReport NewtonSolver::solve(Scene& scene, const Constraints& constraints) {
   Eigen::SimplicialLDLT<SpMat> ldlt, ldlt_pre;
   SpMat Sym;
   bool sym_analyzed = false;
-  Eigen::Index last_sym_nnz = -1;
+  SparsityPattern last_sym_pattern;
   Eigen::SparseLU<SpMat, Eigen::COLAMDOrdering<int>> lu;
   Eigen::VectorXd rhs(n_free), dx(n_free);
   Positions x0(3, n), ftrial(3, n);
@@ -186,7 +206,7 @@ SolveReport NewtonSolver::solve(Scene& scene, const Constraints& constraints) {
   bool analyzed = false, lu_analyzed = false;
   bool force_shift = false; // the last exact Newton step failed its line search
   int n_retries = 0;
-  Eigen::Index last_nnz = -1, last_lu_nnz = -1;
+  SparsityPattern last_pattern, last_lu_pattern;
 
   for (int it = 1; it <= options_.max_iterations; ++it) {
     if (res.relative <= options_.tolerance) {
@@ -237,10 +257,11 @@ SolveReport NewtonSolver::solve(Scene& scene, const Constraints& constraints) {
         // part (a few times cheaper than SparseLU on a tube, whose periodic seam fills the LU).
         {
           Sym = SpMat(0.5 * (Ks + SpMat(Ks.transpose())));
-          if (!sym_analyzed || Sym.nonZeros() != last_sym_nnz) {
+          Sym.makeCompressed();
+          if (!sym_analyzed || !last_sym_pattern.matches(Sym)) {
             ldlt_pre.analyzePattern(Sym);
             sym_analyzed = true;
-            last_sym_nnz = Sym.nonZeros();
+            last_sym_pattern.assign(Sym);
           }
           ldlt_pre.factorize(Sym);
           ++report.n_factorizations;
@@ -253,10 +274,11 @@ SolveReport NewtonSolver::solve(Scene& scene, const Constraints& constraints) {
             break;
           }
         }
-        if (!lu_analyzed || Ks.nonZeros() != last_lu_nnz) {
+        Ks.makeCompressed();
+        if (!lu_analyzed || !last_lu_pattern.matches(Ks)) {
           lu.analyzePattern(Ks);
           lu_analyzed = true;
-          last_lu_nnz = Ks.nonZeros();
+          last_lu_pattern.assign(Ks);
         }
         lu.factorize(Ks);
         ++report.n_factorizations;
@@ -271,10 +293,11 @@ SolveReport NewtonSolver::solve(Scene& scene, const Constraints& constraints) {
         mu = mu > 0.0 ? 10.0 * mu : 1e-10 * diag_scale;
         continue;
       }
-      if (!analyzed || Ks.nonZeros() != last_nnz) {
+      Ks.makeCompressed();
+      if (!analyzed || !last_pattern.matches(Ks)) {
         ldlt.analyzePattern(Ks);
         analyzed = true;
-        last_nnz = Ks.nonZeros();
+        last_pattern.assign(Ks);
       }
       ldlt.factorize(Ks);
       ++report.n_factorizations;
