@@ -8,6 +8,9 @@ foreach(src ${MESOWALL_TESTS_dpd})
   if(name MATCHES "^test_long_")
     list(APPEND labels long)
   endif()
+  if(name MATCHES "^test_gap_")
+    list(APPEND labels gap)
+  endif()
   gtest_discover_tests(dpd-${name} PROPERTIES LABELS "${labels}" DISCOVERY_TIMEOUT 120
                        WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 
