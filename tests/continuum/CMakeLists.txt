@@ -4,12 +4,13 @@ foreach(src ${MESOWALL_TESTS_continuum})
   get_filename_component(name ${src} NAME_WE)
   add_executable(continuum-${name} ${src})
   target_link_libraries(continuum-${name} PRIVATE mesowall_continuum GTest::gtest_main)
+  # One label per test (gtest_discover_tests flattens a list of labels into separate
+  # arguments): the part, or "long" for long studies, or "gap" for goals not met yet.
   set(labels continuum)
   if(name MATCHES "^test_long_")
-    list(APPEND labels long)
-  endif()
-  if(name MATCHES "^test_gap_")
-    list(APPEND labels gap)
+    set(labels long)
+  elseif(name MATCHES "^test_gap_")
+    set(labels gap)
   endif()
   gtest_discover_tests(continuum-${name} PROPERTIES LABELS "${labels}" DISCOVERY_TIMEOUT 120
                        WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
