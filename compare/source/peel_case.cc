@@ -18,7 +18,6 @@
 #include <map>
 #include <set>
 #include <sstream>
-#include <unistd.h>
 
 namespace mesowall::compare {
 
@@ -463,32 +462,8 @@ double steady_peel_force(const mesowall::Table& table) {
 
 namespace {
 
-/// compare/plots/plot_peel.py, looked up like report.cc's plot_all.py.
-fs::path find_plot_script() {
-  std::vector<fs::path> candidates;
-  if (const char* env = std::getenv("MESOWALL_PLOTS"))
-    candidates.emplace_back(env);
-  for (fs::path p = fs::current_path();; p = p.parent_path()) {
-    candidates.push_back(p / "compare" / "plots");
-    if (p == p.parent_path())
-      break;
-  }
-  char exe[4096];
-  const ssize_t n = readlink("/proc/self/exe", exe, sizeof(exe) - 1);
-  if (n > 0) {
-    exe[n] = '\0';
-    for (fs::path p = fs::path(exe).parent_path(); p != p.parent_path(); p = p.parent_path())
-      candidates.push_back(p / "compare" / "plots");
-  }
-  candidates.push_back(fs::path(__FILE__).parent_path().parent_path() / "plots");
-  for (const auto& c : candidates)
-    if (fs::exists(c / "plot_peel.py"))
-      return c / "plot_peel.py";
-  return {};
-}
-
 int run_plot_script(const std::vector<std::string>& args, const std::string& log) {
-  const fs::path script = find_plot_script();
+  const fs::path script = find_plot_script("plot_peel.py");
   if (script.empty())
     return -1;
   const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";

@@ -319,7 +319,7 @@ ReportData collect_results(const std::string& dir, const std::vector<Case>& case
   return d;
 }
 
-bool make_plots(const std::string& dir) {
+std::string find_plot_script(const std::string& name) {
   std::vector<fs::path> candidates;
   if (const char* env = std::getenv("MESOWALL_PLOTS"))
     candidates.emplace_back(env);
@@ -335,12 +335,15 @@ bool make_plots(const std::string& dir) {
     for (fs::path p = fs::path(exe).parent_path(); p != p.parent_path(); p = p.parent_path())
       candidates.push_back(p / "compare" / "plots");
   }
-  fs::path script;
+  candidates.push_back(fs::path(__FILE__).parent_path().parent_path() / "plots");
   for (const auto& c : candidates)
-    if (fs::exists(c / "plot_all.py")) {
-      script = c / "plot_all.py";
-      break;
-    }
+    if (fs::exists(c / name))
+      return (c / name).string();
+  return {};
+}
+
+bool make_plots(const std::string& dir) {
+  const fs::path script = find_plot_script("plot_all.py");
   if (script.empty()) {
     std::cerr << "make_plots: compare/plots/plot_all.py not found (set MESOWALL_PLOTS)\n";
     return false;

@@ -106,6 +106,11 @@ ReportData collect_results(const std::string& dir, const std::vector<Case>& case
 /// report is still written, without the missing figures.
 bool make_plots(const std::string& dir);
 
+/// Path of the plotting script compare/plots/<name>: looked up in $MESOWALL_PLOTS, then in
+/// compare/plots below the current directory and its parents, below the executable's
+/// directories, and in the source tree; empty if not found.
+std::string find_plot_script(const std::string& name);
+
 /// Writes DIR/report.md (atomically): notes, per-case times, the error table, the error
 /// decomposition, calibration, convergence tables with fitted orders, and every PNG found in DIR.
 void write_report(const std::string& dir, const ReportData& data);
