@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <utility>
 #include <sstream>
 #include <stdexcept>
 
@@ -94,9 +96,27 @@ WlcPowSprings::WlcPowSprings(const WallMesh& mesh, double mu0, double l_max_rati
   alpha_.resize(springs_.size());
   beta_.resize(springs_.size());
   gamma_.resize(springs_.size());
+  // Area share of each spring: eq. 2.9 is the modulus of a lattice in which every spring borders
+  // two triangles; a spring on a free boundary (one triangle) represents half that area, so it
+  // gets half of a (and of k_p: still zero force at l0), as the boundary edge of the neo_hookean
+  // network gets one cotangent. Springs not on any triangle (bare test meshes) keep the full a.
+  std::map<std::pair<int, int>, int> n_triangles;
+  for (const auto& t : mesh.topology.triangles)
+    for (int k = 0; k < 3; ++k) {
+      const int i = t[k], j = t[(k + 1) % 3];
+      ++n_triangles[{std::min(i, j), std::max(i, j)}];
+    }
+  share_.assign(springs_.size(), 1.0);
   for (std::size_t s = 0; s < springs_.size(); ++s) {
-    // eq. 2.9 with k_p = a w(x0) l0^m:  h mu0 = sqrt3 a/(4 l0) [B(x0) + (m+1) w(x0)]
-    alpha_[s] = mu0_ * l0_[s] * coef_;
+    const auto it = n_triangles.find(
+        {std::min(springs_[s][0], springs_[s][1]), std::max(springs_[s][0], springs_[s][1])});
+    if (it != n_triangles.end() && it->second == 1)
+      share_[s] = 0.5;
+  }
+  for (std::size_t s = 0; s < springs_.size(); ++s) {
+    // eq. 2.9 with k_p = a w(x0) l0^m:  h mu0 = sqrt3 a/(4 l0) [B(x0) + (m+1) w(x0)], times the
+    // spring's area share
+    alpha_[s] = mu0_ * l0_[s] * coef_ * share_[s];
     beta_[s] = w0_ * std::pow(l0_[s], m_);
     double d1, d2;
     law(l0_[s], lmax_[s], 1.0, beta_[s], m_, gamma_[s], d1, d2); // energy at l0 per unit a

@@ -20,6 +20,11 @@ namespace mesowall::dpd {
 ///     + \frac14\Big) + \frac{\sqrt3 k_p (m+1)}{4 l_0^{m+1}}, \f]
 /// gives a; h = mean thickness of the two end particles (Particles::thickness), recomputed by
 /// update_coefficients() and frozen in between (initially from the mesh's h0).
+/// A spring on a free boundary (an edge of one triangle only) represents half the lattice area
+/// of an interior spring and gets half its a and k_p (area_share() 0.5; SPEC §3 stress-free
+/// springs are unaffected: zero force at l0). Without it the boundary springs carried twice the
+/// modulus of their area: the end rings of the table-1 tube were pulled in and the pressure on
+/// the tapered ends put up to 84 mN of axial force into the open tube (docs/dpd-quasi-static.md).
 ///
 /// Guard x -> 1: for \f$ x > x_g = 1 - \epsilon \f$ (guard_x(), 0.99) the WLC force is continued
 /// linearly (energy quadratically, C2 at x_g), so forces stay finite for any length; check()
@@ -51,6 +56,8 @@ class WlcPowSprings : public ForceTerm {
   const std::array<int, 2>& spring(std::size_t s) const { return springs_[s]; }
   /// Rest length l0 of spring s (mm).
   double rest_length(std::size_t s) const { return l0_[s]; }
+  /// Area share of spring s: 1 inside, 0.5 on a free boundary (one adjacent triangle).
+  double area_share(std::size_t s) const { return share_[s]; }
   /// Frozen kBT/p of spring s (mN).
   double kbt_over_p(std::size_t s) const { return a_[s]; }
   /// Frozen k_p of spring s (mN mm^m).
@@ -64,6 +71,7 @@ class WlcPowSprings : public ForceTerm {
   std::vector<double> l0_, lmax_, inv_lmax_, a_, kp_, u0_; ///< u0_: energy at l0 (offset)
   /// Per spring, constant: a = h alpha, k_p = a beta, u0 = a gamma (eq. 2.9 is linear in h).
   std::vector<double> alpha_, beta_, gamma_;
+  std::vector<double> share_; ///< area share (1 inside, 0.5 on a free boundary)
   double mu0_, ratio_, m_;
   double w0_, coef_; ///< w(x0) and 4/(sqrt3 [B(x0) + (m+1) w(x0)])
   mutable std::vector<double> scratch_;
