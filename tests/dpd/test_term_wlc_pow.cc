@@ -8,6 +8,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <map>
+#include <utility>
+
 using namespace mesowall::dpd;
 using namespace mesowall::dpd::test;
 
@@ -55,8 +59,19 @@ TEST(TermWlcPow, StressFreeAtRestAndEq29Holds) {
     term.update_coefficients(particles_with_thickness(m.X0, h));
     EXPECT_LT(forces(term, m.X0).cwiseAbs().maxCoeff(), 1e-12 * mu0 * h0 * l0) << mm;
     EXPECT_NEAR(term.energy(m.X0), 0.0, 1e-14);
+    // triangles per edge: a spring on the free boundary (one triangle) represents half the area
+    // of an interior one, so eq. 2.9 holds there with half the modulus
+    std::map<std::pair<int, int>, int> n_tri;
+    for (const auto& t : m.topology.triangles)
+      for (int k = 0; k < 3; ++k)
+        ++n_tri[{std::min(t[k], t[(k + 1) % 3]), std::max(t[k], t[(k + 1) % 3])}];
+    int n_boundary = 0;
     for (std::size_t s = 0; s < term.n_springs(); ++s) {
       const double L0 = term.rest_length(s), lmax = 5.0 * L0, x0 = 0.2;
+      const auto& e = term.spring(s);
+      const double share = n_tri.at({std::min(e[0], e[1]), std::max(e[0], e[1])}) == 1 ? 0.5 : 1.0;
+      n_boundary += share < 1.0;
+      EXPECT_EQ(term.area_share(s), share) << "spring " << s;
       const double a = term.kbt_over_p(s), kp = term.k_p(s);
       const double rhs =
           std::sqrt(3.0) * a / (4.0 * lmax * x0) *
@@ -64,12 +79,13 @@ TEST(TermWlcPow, StressFreeAtRestAndEq29Holds) {
           std::sqrt(3.0) * kp * (mm + 1.0) / (4.0 * std::pow(L0, mm + 1.0));
       const auto& sp = term.spring(s);
       const double hs = 0.5 * (h[sp[0]] + h[sp[1]]);
-      ASSERT_NEAR(rhs, hs * mu0, 1e-12 * hs * mu0) << "spring " << s << " m " << mm;
+      ASSERT_NEAR(rhs, share * hs * mu0, 1e-12 * hs * mu0) << "spring " << s << " m " << mm;
       // small-strain spring stiffness: mu = sqrt3/4 U''(l0) (triangular network, no pre-tension)
       double u, d1, d2;
       term.spring_law(s, L0, u, d1, d2);
-      ASSERT_NEAR(std::sqrt(3.0) / 4.0 * d2, hs * mu0, 1e-10 * hs * mu0);
+      ASSERT_NEAR(std::sqrt(3.0) / 4.0 * d2, share * hs * mu0, 1e-10 * hs * mu0);
     }
+    EXPECT_GT(n_boundary, 0); // the lattice has a free boundary
   }
 }
 
