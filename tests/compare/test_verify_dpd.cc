@@ -13,8 +13,16 @@ using namespace mesowall;
 using namespace mesowall::compare;
 using namespace mesowall::compare::verify;
 
-// The alpha = 30 deg tube checks against the goals do not pass yet; they are in
-// test_gap_verify_dpd_tube.cc (ctest label "gap", outside the default run; README "Known gaps").
+// Tube, alpha = 30 deg, paper resolution (520 particles), 0-20 kPa: lambda_theta <= 1 % against
+// the GOH membrane (neo_hookean) and against the Cauchy-Born membrane of the lattice (wlc_pow).
+// Measured 0.26 % and 0.19 %. The lambda_z goal (2.5 %) is not met at this resolution (faceting
+// of the 20-gon: 2.62 % and 3.7 %); it is in test_gap_verify_dpd_tube.cc (ctest label "gap").
+TEST(VerifyDpdTube, Alpha30LambdaThetaBothMatrices) {
+  const Errors n = tube_errors(load_case("tube_a30_neo_hookean"), Model::membrane);
+  EXPECT_LE(n.lambda_theta, 0.01);
+  const Errors w = tube_errors(load_case("tube_a30_wlc_pow"), Model::cauchy_born);
+  EXPECT_LE(w.lambda_theta, 0.01);
+}
 
 // Sheets, each alpha: max relative difference in lambda_x, lambda_y <= 2 % up to 100 mN.
 TEST(VerifyDpdSheet, EachAlphaBothMatrices) {

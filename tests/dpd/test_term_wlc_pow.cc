@@ -3,12 +3,14 @@
 /// small-strain shear and area moduli of a regular sheet measured from the virial.
 #include "term_test_support.h"
 
+#include <mesowall/dpd/mesh/tube.h>
 #include <mesowall/dpd/terms/area_constraint.h>
 #include <mesowall/dpd/terms/wlc_pow_springs.h>
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <map>
 #include <utility>
 
@@ -220,4 +222,53 @@ TEST(TermWlcPow, CoefficientsFollowThicknessOnlyThroughUpdate) {
   Particles bad;
   bad.resize(3);
   EXPECT_THROW(term.update_coefficients(bad), std::runtime_error);
+}
+
+// Extensivity of the network energy: on the table-1 tube lattice (periodic around, free end
+// rings) under a homogeneous map x = diag(lt, lt, lz) X, every strip between two rings is the
+// same, so the energy of a tube of n_s strips must be n_s times the energy of one strip: E(12
+// strips) / 12 = E(6 strips) / 6 (= E(2 strips) / 2). This holds only if each spring carries its
+// area share (half on the free end rings); with the interior coefficient on the end-ring springs
+// the two tubes differ by the end rings' extra energy (printed: that extra energy per strip of
+// the 12-strip tube, relative).
+TEST(TermWlcPow, NetworkEnergyIsExtensiveOnAnOpenTube) {
+  auto energy_per_strip = [](int n_strips, double lt, double lz) {
+    GeometryConfig g;
+    g.kind = GeometryConfig::Kind::tube;
+    g.radius = 4.745;
+    g.l0 = 1.485;
+    g.thickness = 0.43;
+    const double s = 2.0 * std::acos(-1.0) * g.radius / 20.0 * std::sqrt(3.0) / 2.0;
+    g.length = n_strips * s;
+    FibreConfig none;
+    none.layout = FibreConfig::Layout::none;
+    const WallMesh m = mesh::make_tube(g, none);
+    WlcPowSprings term(m, mu0, 5.0, 2.0); // coefficients from h0 (frozen)
+    Positions x = m.X0;
+    x.row(0) *= lt;
+    x.row(1) *= lt;
+    x.row(2) *= lz;
+    // the energy the end-ring springs would add with the full interior coefficient
+    double extra = 0.0, u, d1, d2, u0;
+    for (std::size_t k = 0; k < term.n_springs(); ++k)
+      if (term.area_share(k) < 1.0) {
+        const auto& e = term.spring(k);
+        term.spring_law(k, (x.col(e[0]) - x.col(e[1])).norm(), u, d1, d2);
+        term.spring_law(k, term.rest_length(k), u0, d1, d2);
+        extra += u - u0;
+      }
+    const double e = term.energy(x);
+    if (n_strips == 12)
+      std::printf("lt %.2f lz %.2f: end-ring springs with the interior coefficient would add "
+                  "%.2f %% to the 12-strip energy\n",
+                  lt, lz, 100.0 * extra / e);
+    return e / n_strips;
+  };
+  for (const auto& [lt, lz] : {std::pair{1.9, 0.5}, std::pair{1.2, 1.1}, std::pair{0.9, 1.4}}) {
+    const double e12 = energy_per_strip(12, lt, lz), e6 = energy_per_strip(6, lt, lz),
+                 e2 = energy_per_strip(2, lt, lz);
+    EXPECT_GT(e12, 0.0);
+    EXPECT_NEAR(e6, e12, 1e-12 * e12) << lt << " " << lz;
+    EXPECT_NEAR(e2, e12, 1e-12 * e12) << lt << " " << lz;
+  }
 }
