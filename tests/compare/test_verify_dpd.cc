@@ -15,7 +15,7 @@ using namespace mesowall::compare::verify;
 
 // Tube, alpha = 30 deg, paper resolution (520 particles), 0-20 kPa: lambda_theta <= 1 % against
 // the GOH membrane (neo_hookean) and against the Cauchy-Born membrane of the lattice (wlc_pow).
-// Measured 0.26 % and 0.19 %. The lambda_z goal (2.5 %) is not met at this resolution (faceting
+// Measured 0.26 % and 0.20 %. The lambda_z goal (2.5 %) is not met at this resolution (faceting
 // of the 20-gon: 2.62 % and 3.7 %); it is in test_gap_verify_dpd_tube.cc (ctest label "gap").
 TEST(VerifyDpdTube, Alpha30LambdaThetaBothMatrices) {
   const Errors n = tube_errors(load_case("tube_a30_neo_hookean"), Model::membrane);
