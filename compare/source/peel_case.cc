@@ -161,8 +161,29 @@ const std::vector<Entry>& entries() {
       {"geometry", "fold precrack", "true", "start with the unbonded flaps folded into a T",
        boolean([](C& c) -> bool& { return c.config.fold_precrack; })},
       // material
-      {"material", "mu0", "7.64 kPa", "matrix shear modulus (neo_hookean matrix)",
+      {"material", "matrix model", "neo_hookean",
+       "neo_hookean (exact network) | wlc_pow (the paper's WLC+POW springs + area constraint)",
+       [](const Where& w, C& c) {
+         const std::string s = lower(trim(w.value));
+         if (s == "neo_hookean")
+           c.config.matrix.model = dpd::MatrixConfig::Model::neo_hookean;
+         else if (s == "wlc_pow")
+           c.config.matrix.model = dpd::MatrixConfig::Model::wlc_pow;
+         else
+           w.fail("must be neo_hookean or wlc_pow");
+       }},
+      {"material", "mu0", "7.64 kPa", "matrix shear modulus",
        quantity(Dim::pressure, 0, big, false, [](C& c) -> double& { return c.config.matrix.mu0; })},
+      {"material", "k_a", "default", "wlc_pow area constraint (eq. 2.10); default k_a = mu0",
+       quantity(
+           Dim::pressure, 0, big, true, [](C& c) -> double& { return c.config.matrix.k_a; },
+           true)},
+      {"material", "l_max ratio", "5", "wlc_pow: l_max / l0 of the WLC springs",
+       quantity(Dim::none, 1, big, false,
+                [](C& c) -> double& { return c.config.matrix.l_max_ratio; })},
+      {"material", "pow exponent", "2", "wlc_pow: exponent m of the POW springs (eq. 2.8)",
+       quantity(Dim::none, 0, big, false,
+                [](C& c) -> double& { return c.config.matrix.pow_exponent; })},
       {"material", "fibres", "two_fibre", "two_fibre | none",
        [](const Where& w, C& c) {
          const std::string s = lower(trim(w.value));
@@ -502,8 +523,13 @@ PeelCaseRun run_peel_case(const PeelCase& c, const PeelCaseOptions& o) {
   PeelCaseRun out;
   dpd::PeelConfig cfg = c.config;
   if (o.quick) {
-    cfg.seeds.resize(std::min<std::size_t>(2, cfg.seeds.size()));
-    cfg.end_displacement = std::min(cfg.length - cfg.precrack_length, 3.0);
+    // the quick form: the paper's resolution, drive and interface on a smaller patch (the peel
+    // force per width of this inertial drive does not depend on the patch size), 2 seeds, the
+    // first 2.5 mm of grip travel; ~7 % of the particle-steps of one full seed per seed
+    cfg.seeds.resize(std::min<std::size_t>(quick_peel_seeds, cfg.seeds.size()));
+    cfg.width = std::min(cfg.width, quick_peel_width);
+    cfg.length = std::min(cfg.length, quick_peel_length);
+    cfg.end_displacement = std::min(cfg.length - cfg.precrack_length, quick_peel_travel);
   }
   const fs::path dir = fs::path(o.out_dir) / c.name;
   fs::create_directories(dir / "snapshots");
@@ -546,6 +572,10 @@ PeelCaseRun run_peel_case(const PeelCase& c, const PeelCaseOptions& o) {
   j.key("label").value(c.label);
   j.key("description").value(c.description);
   j.key("quick").value(o.quick);
+  j.key("matrix_model")
+      .value(cfg.matrix.model == dpd::MatrixConfig::Model::wlc_pow ? "wlc_pow" : "neo_hookean");
+  j.key("width_mm").value(cfg.width);
+  j.key("length_mm").value(cfg.length);
   j.key("alpha_deg").value(cfg.fibres.alpha_deg);
   j.key("k_mm_mean").value(cfg.k_mm_mean);
   j.key("k_mm_sd").value(cfg.k_mm_sd);

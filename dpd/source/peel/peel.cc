@@ -2,10 +2,13 @@
 
 #include <mesowall/dpd/io/vtk.h>
 #include <mesowall/dpd/mesh/sheet.h>
+#include <mesowall/dpd/terms/area_constraint.h>
 #include <mesowall/dpd/terms/dpd_pair_forces.h>
 #include <mesowall/dpd/terms/fibre_matrix_binding.h>
 #include <mesowall/dpd/terms/fibre_springs.h>
 #include <mesowall/dpd/terms/neo_hookean_matrix.h>
+#include <mesowall/dpd/terms/wlc_pow_springs.h>
+#include <mesowall/dpd/thickness.h>
 
 #include <Eigen/Geometry>
 
@@ -215,11 +218,29 @@ PeelScene build_peel_scene(const PeelConfig& c, std::uint64_t seed) {
   p.kind = m.kind;
   p.layer = m.layer;
 
-  // terms: each layer's matrix, fibres, binding (one term each over both layers), layer bonds
-  if (c.matrix.model != MatrixConfig::Model::neo_hookean)
-    throw std::runtime_error("build_peel_scene: only the neo_hookean matrix is wired into the "
-                             "peel scene (matrix model wlc_pow not available here)");
-  ps.scene.terms.push_back(std::make_unique<NeoHookeanMatrix>(m, c.matrix.mu0));
+  // terms: each layer's matrix, fibres, binding (one term each over both layers), layer bonds.
+  // The matrix is the case's model (SPEC §3): the exact neo-Hookean network, or the paper's
+  // WLC+POW springs (eqs. 2.7-2.9) with the area constraint of eq. 2.10 (k_a < 0: k_a = mu0;
+  // k_a = 0: no area term), whose coefficients follow the current thickness (eqs. 2.4-2.5).
+  ps.scene.triangle_thickness = m.triangle_h0;
+  if (c.matrix.model == MatrixConfig::Model::neo_hookean) {
+    ps.scene.terms.push_back(std::make_unique<NeoHookeanMatrix>(m, c.matrix.mu0));
+  } else {
+    if (!(c.matrix.l_max_ratio > 1.0) || !(c.matrix.pow_exponent > 0.0))
+      throw std::invalid_argument("build_peel_scene: wlc_pow matrix needs l_max / l0 > 1 and a "
+                                  "POW exponent m > 0 (got l_max ratio " +
+                                  std::to_string(c.matrix.l_max_ratio) + ", m " +
+                                  std::to_string(c.matrix.pow_exponent) + ")");
+    auto field = std::make_shared<ThicknessField>(m);
+    ps.scene.thickness_model = [field](const Positions& x, Eigen::VectorXd& hp,
+                                       Eigen::VectorXd& ht) { field->compute(x, hp, ht); };
+    ps.scene.terms.push_back(std::make_unique<WlcPowSprings>(m, c.matrix.mu0,
+                                                             c.matrix.l_max_ratio,
+                                                             c.matrix.pow_exponent));
+    const double k_a = c.matrix.k_a < 0.0 ? c.matrix.mu0 : c.matrix.k_a;
+    if (k_a != 0.0)
+      ps.scene.terms.push_back(std::make_unique<AreaConstraint>(m, k_a));
+  }
   if (!t.fibre_families.empty()) {
     ps.scene.terms.push_back(std::make_unique<FibreSprings>(m, laws_for(t, c.fibres)));
     const double k_mf = c.fibres.k_mf >= 0.0 ? c.fibres.k_mf : 1e4 * c.matrix.mu0 * g.thickness;
@@ -231,6 +252,7 @@ PeelScene build_peel_scene(const PeelConfig& c, std::uint64_t seed) {
   ps.scene.terms.push_back(std::move(bonds));
   ps.scene.force_unit = c.matrix.mu0 * c.thickness * c.l0;
 
+  ps.scene.update_state(); // thickness and frozen coefficients at the (isometric) start state
   // DPD pairs of the layers: matrix edges and fibre bonds
   ps.base_pairs = t.matrix_edges;
   for (const auto& fam : t.fibre_families)
@@ -260,6 +282,63 @@ void write_positions(const std::string& path, const Particles& p) {
 } // namespace
 
 namespace {
+
+/// Axial stretch of the peeled arms: the area-weighted mean of |dx/dY| (Y the reference
+/// pulling direction) over the matrix triangles of both layers that lie wholly behind the
+/// crack front (reference y <= front - margin) and do not touch the grip row. A free arm under
+/// the peel tension T is in uniaxial tension along Y, so this is its stretch lambda = 1 + eps.
+class ArmStretch {
+ public:
+  ArmStretch(const PeelScene& ps, double margin) : margin_(margin) {
+    const WallMesh& m = ps.scene.mesh;
+    ymin_ = std::numeric_limits<double>::infinity();
+    for (const Triangle& t : m.topology.triangles)
+      for (int v : t)
+        ymin_ = std::min(ymin_, m.X0(1, v));
+    for (const Triangle& t : m.topology.triangles) {
+      Eigen::Matrix2d D;
+      D.col(0) = (m.X0.col(t[1]) - m.X0.col(t[0])).head<2>();
+      D.col(1) = (m.X0.col(t[2]) - m.X0.col(t[0])).head<2>();
+      const double a = 0.5 * std::abs(D.determinant());
+      if (!(a > 0.0))
+        continue;
+      double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+      for (int v : t) {
+        lo = std::min(lo, m.X0(1, v) - ymin_);
+        hi = std::max(hi, m.X0(1, v) - ymin_);
+      }
+      tri_.push_back(t);
+      inv_.push_back(D.inverse());
+      area_.push_back(a);
+      ylo_.push_back(lo);
+      yhi_.push_back(hi);
+    }
+  }
+  /// Mean stretch for a front at delamination length `front` (mm from y_min); 0 if no
+  /// triangle qualifies yet (a marker: a stretch is > 0).
+  double operator()(const Positions& x, double front) const {
+    double s = 0.0, w = 0.0;
+    for (std::size_t k = 0; k < tri_.size(); ++k) {
+      if (ylo_[k] < 1e-9 || yhi_[k] > front - margin_)
+        continue;
+      const Triangle& t = tri_[k];
+      Eigen::Matrix<double, 3, 2> E;
+      E.col(0) = x.col(t[1]) - x.col(t[0]);
+      E.col(1) = x.col(t[2]) - x.col(t[0]);
+      const Eigen::Vector3d dxdY = E * inv_[k].col(1);
+      s += area_[k] * dxdY.norm();
+      w += area_[k];
+    }
+    return w > 0.0 ? s / w : 0.0;
+  }
+
+ private:
+  double margin_, ymin_ = 0.0;
+  std::vector<Triangle> tri_;
+  std::vector<Eigen::Matrix2d> inv_;
+  std::vector<double> area_, ylo_, yhi_;
+};
+
 double thread_cpu_seconds() {
   timespec ts{};
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
@@ -339,6 +418,11 @@ PeelRun run_peel_seed(const PeelConfig& c, std::uint64_t seed, const PeelRunOpti
   vo.safety = c.time_step_safety;
   vo.drag = drag;
   vo.drive_drag = grip_drag;
+  // wlc_pow: kBT/p, k_p and h_t follow the current thickness (SPEC §3: updated each step, frozen
+  // within a force evaluation; the audit books the jumps as coefficient work). The neo-Hookean
+  // network has no state-dependent coefficient.
+  if (c.matrix.model == MatrixConfig::Model::wlc_pow)
+    vo.update_state_every = std::max(1, c.update_state_every);
   VelocityVerlet vv(ps.scene, &pairs, drives, vo);
 
   double broken_area = 0.0;
@@ -373,16 +457,20 @@ PeelRun run_peel_seed(const PeelConfig& c, std::uint64_t seed, const PeelRunOpti
                        "broken_energy_mJ",
                        "dissipated_mJ",
                        "kinetic_mJ",
-                       "audit_residual_mJ"};
+                       "audit_residual_mJ",
+                       "arm_stretch"};
+  // arm stretch: triangles at least two rows behind the front (the kink at the front is not arm)
+  const ArmStretch arm_stretch(ps, 2.0 * c.l0 / std::pow(2.0, c.refinement));
   auto force_per_width = [&] {
     return 0.5 * (vv.drive_force(1).z() - vv.drive_force(0).z()) / ps.width;
   };
   auto add_row = [&](double mean_force) {
     const EnergyAudit& a = vv.audit();
     const double travel = v * vv.time();
-    run.table.add_row({(ps.precrack_area + broken_area) / ps.width, mean_force,
-                       static_cast<double>(bonds.n_broken()), travel, vv.time(), a.drive_work,
-                       a.potential, a.broken, a.dissipated, a.kinetic - a.kinetic0, a.residual()});
+    const double front = (ps.precrack_area + broken_area) / ps.width;
+    run.table.add_row({front, mean_force, static_cast<double>(bonds.n_broken()), travel,
+                       vv.time(), a.drive_work, a.potential, a.broken, a.dissipated,
+                       a.kinetic - a.kinetic0, a.residual(), arm_stretch(p.x, front)});
     if (travel > 0.1 * end_travel && a.drive_work > 0.0)
       run.max_kinetic_fraction =
           std::max(run.max_kinetic_fraction, (a.kinetic - a.kinetic0) / a.drive_work);

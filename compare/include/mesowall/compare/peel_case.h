@@ -49,10 +49,19 @@ PeelCase parse_peel_case_string(const std::string& text, const std::string& file
 /// A documented peel case file with every entry at its default.
 std::string peel_case_template();
 
+/// The quick form of a peel case (PeelCaseOptions::quick): seeds, patch (mm), grip travel (mm).
+inline constexpr std::size_t quick_peel_seeds = 2;
+inline constexpr double quick_peel_width = 5.0;
+inline constexpr double quick_peel_length = 5.0;
+inline constexpr double quick_peel_travel = 2.5;
+
 /// Options of a peel case run.
 struct PeelCaseOptions {
   std::string out_dir = "results"; ///< writes out_dir/<case name>/
-  bool quick = false;              ///< 2 seeds, first 3 mm of delamination (smoke run)
+  /// Quick form (verify --quick): quick_peel_seeds seeds on a quick_peel_width x
+  /// quick_peel_length patch at the case's resolution and drive, first quick_peel_travel mm of
+  /// grip travel (~4 s CPU per seed instead of ~55 s for a full table-4 seed).
+  bool quick = false;
   bool plots = true;               ///< run compare/plots/plot_peel.py on the case folder
   std::function<void(const std::string&)> progress;
 };

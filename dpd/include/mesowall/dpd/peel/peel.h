@@ -59,7 +59,9 @@ struct PeelRun {
   std::uint64_t seed = 0;
   /// Columns: delamination_length_mm, peel_force_per_width_mN_per_mm (mean over the output
   /// interval), broken_bonds, grip_displacement_mm (each grip), time_s, drive_work_mJ,
-  /// elastic_energy_mJ, broken_energy_mJ, dissipated_mJ, kinetic_mJ, audit_residual_mJ.
+  /// elastic_energy_mJ, broken_energy_mJ, dissipated_mJ, kinetic_mJ, audit_residual_mJ,
+  /// arm_stretch (area-weighted mean |dx/dY| of the peeled arms' matrix triangles at least two
+  /// rows behind the front, grip row excluded; 0 while there is no such triangle).
   Table table;
   EnergyAudit audit;                ///< at the end of the run
   double interface_toughness = 0.0; ///< G = broken-bond energy / broken-bond area (mJ/mm^2)

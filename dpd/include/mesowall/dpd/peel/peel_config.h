@@ -39,7 +39,11 @@ struct PeelConfig {
   double thickness = 0.5;  ///< H of the two-layer wall (mm); each layer H/2, mid-surfaces H/2 apart
   double l0 = 0.206;       ///< requested matrix edge length (mm), table 2 resolution
   int refinement = 0;      ///< each level halves l0
-  MatrixConfig matrix;     ///< table 4: mu0 = 7.64 kPa (model as in the other cases)
+  /// Table 4: mu0 = 7.64 kPa. Model neo_hookean (exact network) or wlc_pow (the paper's
+  /// WLC+POW springs with the area constraint; k_a < 0: k_a = mu0, l_max_ratio, pow_exponent).
+  MatrixConfig matrix;
+  /// wlc_pow only: refresh the thickness and the springs' coefficients every this many steps.
+  int update_state_every = 1;
   FibreConfig fibres = peel_table4_fibres(); ///< table 4: k1 = 996.6 kPa, k2 = 524.6, k_mf = 0.1 mN/mm; alpha from y
 
   // ---- inter-layer bonds (table 4) ----
