@@ -523,9 +523,9 @@ PeelCaseRun run_peel_case(const PeelCase& c, const PeelCaseOptions& o) {
   PeelCaseRun out;
   dpd::PeelConfig cfg = c.config;
   if (o.quick) {
-    // the quick form: the paper's resolution, drive and interface on a smaller patch (the peel
-    // force per width of this inertial drive does not depend on the patch size), 2 seeds, the
-    // first 2.5 mm of grip travel; ~7 % of the particle-steps of one full seed per seed
+    // the quick form: the paper's resolution, drive and interface on a 5 x 5 mm patch, 2 seeds,
+    // the first 2 mm of grip travel; ~5 % of the particle-steps of one full seed per seed (the
+    // force level is that of the full patch within ~3 %, the 30/60 deg order is not: docs/peel.md)
     cfg.seeds.resize(std::min<std::size_t>(quick_peel_seeds, cfg.seeds.size()));
     cfg.width = std::min(cfg.width, quick_peel_width);
     cfg.length = std::min(cfg.length, quick_peel_length);

@@ -53,7 +53,7 @@ std::string peel_case_template();
 inline constexpr std::size_t quick_peel_seeds = 2;
 inline constexpr double quick_peel_width = 5.0;
 inline constexpr double quick_peel_length = 5.0;
-inline constexpr double quick_peel_travel = 2.5;
+inline constexpr double quick_peel_travel = 2.0;
 
 /// Options of a peel case run.
 struct PeelCaseOptions {
