@@ -137,7 +137,7 @@ TEST(Calibration, FitToTheGohMembraneItsCaseFileAndErrorBudget) {
   namespace fs = std::filesystem;
   const fs::path dir = fs::temp_directory_path() / "mesowall_test_calibration";
   fs::create_directories(dir);
-  const fs::path src = fs::path(__FILE__).parent_path().parent_path().parent_path() / "cases" /
+  const fs::path src = fs::path(MESOWALL_SOURCE_DIR) / "cases" /
                        "tube_a30_wlc_pow.prm";
   Case from_file = parse_case_file(src.string());
   write_calibrated_case_file(from_file, r, (dir / "calibrated.prm").string());

@@ -13,15 +13,7 @@ using namespace mesowall::compare;
 namespace fs = std::filesystem;
 
 namespace {
-std::string cases_dir() {
-  // __FILE__ is relative to the build directory when compiled through ccache with
-  // CCACHE_BASEDIR; ctest runs in the source root (WORKING_DIRECTORY), where "cases" is.
-  const fs::path from_file =
-      fs::path(__FILE__).parent_path().parent_path().parent_path() / "cases";
-  return fs::is_directory(from_file / "..") && fs::exists(from_file / "peel_a30.prm")
-             ? from_file.string()
-             : std::string("cases");
-}
+std::string cases_dir() { return (fs::path(MESOWALL_SOURCE_DIR) / "cases").string(); }
 
 /// The CaseError of parsing text, or a failure.
 CaseError error_of(const std::string& text) {
