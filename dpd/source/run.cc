@@ -3,9 +3,11 @@
 #include <mesowall/dpd/io/vtk.h>
 #include <mesowall/dpd/observables/observables.h>
 #include <mesowall/dpd/solvers/equilibrium.h>
+#include <mesowall/dpd/solvers/residual.h>
 #include <mesowall/dpd/terms/edge_forces.h>
 #include <mesowall/dpd/terms/luminal_pressure.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <iostream>
@@ -37,6 +39,74 @@ int middle_ring(const TubeRegions& r) {
         std::abs(r.ring_z0[static_cast<std::size_t>(best)] - zc))
       best = k;
   return best;
+}
+
+/// r if the end-load increment from b to c is r times the one from a to b (r in (0, 4], every load
+/// component scaled by its largest magnitude, colinear to 1e-3), else 0: the load-step predictor
+/// extrapolates only along a straight load path.
+double increment_ratio(const LoadStep& a, const LoadStep& b, const LoadStep& c) {
+  const bool sa = std::isfinite(a.axial_stretch), sb = std::isfinite(b.axial_stretch),
+             sc = std::isfinite(c.axial_stretch);
+  if (sa != sb || sb != sc)
+    return 0.0;
+  const double va[4] = {a.pressure_kPa, a.edge_force_mN, a.axial_force_mN,
+                        sa ? a.axial_stretch : 0.0};
+  const double vb[4] = {b.pressure_kPa, b.edge_force_mN, b.axial_force_mN,
+                        sb ? b.axial_stretch : 0.0};
+  const double vc[4] = {c.pressure_kPa, c.edge_force_mN, c.axial_force_mN,
+                        sc ? c.axial_stretch : 0.0};
+  double d1[4], d2[4], n11 = 0.0, n12 = 0.0, n22 = 0.0;
+  for (int i = 0; i < 4; ++i) {
+    const double s = std::max({std::abs(va[i]), std::abs(vb[i]), std::abs(vc[i])});
+    d1[i] = s > 0.0 ? (vb[i] - va[i]) / s : 0.0;
+    d2[i] = s > 0.0 ? (vc[i] - vb[i]) / s : 0.0;
+    n11 += d1[i] * d1[i];
+    n12 += d1[i] * d2[i];
+    n22 += d2[i] * d2[i];
+  }
+  if (!(n11 > 0.0) || !(n22 > 0.0))
+    return 0.0;
+  const double r = n12 / n11;
+  double off = 0.0;
+  for (int i = 0; i < 4; ++i)
+    off += (d2[i] - r * d1[i]) * (d2[i] - r * d1[i]);
+  return r > 0.0 && r <= 4.0 && off <= 1e-6 * n22 ? r : 0.0;
+}
+
+/// Load-step predictor (RunOptions::predictor): puts x_last + r (x_last - x_last2) on the free
+/// DOFs when its relative force residual under the loads `to` is below that of x_last; otherwise
+/// leaves x_last. Returns true if the extrapolated state was kept. The scene is left refreshed.
+bool predict_state(Scene& scene, const LoadApplier& apply, const LoadStep& from,
+                   const LoadStep& to, const Positions& x_last, const Positions& x_last2,
+                   double r) {
+  Particles& p = scene.particles;
+  Constraints c;
+  c.resize(p.size());
+  p.x = x_last;
+  apply(scene, to, from, c);
+  scene.update_state();
+  scene.compute_forces();
+  const Residual r_last = measure_residual(scene, c);
+  const Positions x_start = p.x; // x_last as the solver would start from it
+  double* xp = p.x.data();
+  const double *x1 = x_last.data(), *x2 = x_last2.data();
+  for (std::size_t k = 0; k < c.fixed.size(); ++k)
+    if (!c.fixed[k])
+      xp[k] += r * (x1[k] - x2[k]);
+  apply(scene, to, from, c);
+  bool keep = first_check_failure(scene, p.x).empty();
+  if (keep) {
+    scene.update_state();
+    const double e = scene.compute_forces();
+    const Residual r_pred = measure_residual(scene, c);
+    keep = r_pred.finite && std::isfinite(e) && r_last.finite && r_pred.relative < r_last.relative;
+  }
+  if (!keep) {
+    p.x = x_start;
+    scene.update_state();
+    scene.compute_forces();
+  }
+  return keep;
 }
 
 } // namespace
@@ -227,6 +297,9 @@ DpdRun run_quasi_static(Scene& scene, const RunOptions& options) {
   double stretch_ratio = 1.0; // end-to-end stretch / middle-third stretch of the last step
   double force_offset = 0.0;  // end-ring force - middle-section force of the last step
   LoadStep previous;          // the loads applied at the ends in the last converged state
+  LoadStep previous2;         // ... and in the one before (predictor)
+  Positions x_last, x_last2;  // the last two converged states (predictor)
+  int n_converged = 0;
   scene.update_state();
   scene.compute_forces();
   for (std::size_t k = 0; k < path.size(); ++k) {
@@ -242,8 +315,31 @@ DpdRun run_quasi_static(Scene& scene, const RunOptions& options) {
     LoadStepOutcome out;
     int n_match = 0;
     try {
-      out = solve_load_step(scene, *solver, apply, previous, applied, static_cast<int>(k),
-                            options.max_cuts, verbose);
+      const double ratio =
+          options.predictor && n_converged >= 2 ? increment_ratio(previous2, previous, applied)
+                                                : 0.0;
+      const bool predicted =
+          ratio > 0.0 && predict_state(scene, apply, previous, applied, x_last, x_last2, ratio);
+      try {
+        out = solve_load_step(scene, *solver, apply, previous, applied, static_cast<int>(k),
+                              options.max_cuts, verbose);
+      } catch (const DivergenceError& e) {
+        if (!predicted)
+          throw;
+        // Redo the step from the last converged state (as without the predictor).
+        if (verbose)
+          std::cerr << "  load step " << k << ": failed from the predicted state (" << e.what()
+                    << "), redone from the last converged state\n";
+        Constraints c;
+        c.resize(scene.particles.size());
+        scene.particles.x = x_last;
+        scene.particles.v.setZero();
+        apply(scene, previous, previous, c);
+        scene.update_state();
+        scene.compute_forces();
+        out = solve_load_step(scene, *solver, apply, previous, applied, static_cast<int>(k),
+                              options.max_cuts, verbose);
+      }
       double e_prev = std::numeric_limits<double>::quiet_NaN(), m_prev = e_prev;
       for (; (match_stretch || match_force) && n_match < options.max_matching_iterations;
            ++n_match) {
@@ -302,7 +398,11 @@ DpdRun run_quasi_static(Scene& scene, const RunOptions& options) {
         throw;
       return run;
     }
+    previous2 = previous;
     previous = applied;
+    x_last2.swap(x_last);
+    x_last = scene.particles.x;
+    ++n_converged;
     run.iterations_per_step.push_back(out.iterations);
     run.cuts_per_step.push_back(out.n_cuts);
     run.matching_per_step.push_back(n_match);

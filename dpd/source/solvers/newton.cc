@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <iostream>
 #include <sstream>
 
@@ -102,59 +103,184 @@ void add_pressure_jacobian(const LuminalPressure& term, const WallMesh& mesh, co
   }
 }
 
-/// Right-preconditioned BiCGSTAB for A x = b with the factorized preconditioner M (an LDLT of
-/// the symmetric part of A). Returns true when |b - A x| <= tol |b| within max_it iterations.
-template <class Matrix, class Preconditioner>
-bool bicgstab(const Matrix& A, const Preconditioner& M, const Eigen::VectorXd& b,
-              Eigen::VectorXd& x, double tol, int max_it, int* n_it) {
+/// Restarted GMRES(restart) with right preconditioning for A x = b: A(v, out) sets out = A v,
+/// M.solve(v) applies the preconditioner. Starts from x = M^-1 b. Returns true when the true
+/// residual |b - A x| <= tol |b| within max_it iterations (n_it: the iterations taken).
+template <class Op, class Preconditioner>
+bool gmres(const Op& A, const Preconditioner& M, const Eigen::VectorXd& b, Eigen::VectorXd& x,
+           double tol, int max_it, int restart, int* n_it) {
+  const Eigen::Index n = b.size();
   const double bn = b.norm();
+  *n_it = 0;
+  if (bn == 0.0) {
+    x.setZero(n);
+    return true;
+  }
   x = M.solve(b);
-  if (bn == 0.0 || !x.allFinite())
-    return bn == 0.0;
-  Eigen::VectorXd r = b - A * x;
-  const Eigen::VectorXd r0 = r;
-  Eigen::VectorXd p = Eigen::VectorXd::Zero(b.size()), v = p, y, z, sv, t;
-  double rho = 1.0, alpha = 1.0, omega = 1.0;
-  for (int i = 0; i < max_it; ++i) {
-    if (n_it)
-      *n_it = i;
-    if (r.norm() <= tol * bn)
+  if (!x.allFinite())
+    return false;
+  Eigen::MatrixXd V(n, restart + 1), H = Eigen::MatrixXd::Zero(restart + 1, restart);
+  Eigen::VectorXd g(restart + 1), cs(restart), sn(restart), r(n), w(n);
+  for (;;) {
+    A(x, r);
+    r = b - r;
+    const double beta = r.norm();
+    if (!std::isfinite(beta))
+      return false;
+    if (beta <= tol * bn)
       return true;
-    const double rho_new = r0.dot(r);
-    if (rho_new == 0.0 || omega == 0.0)
+    if (*n_it >= max_it)
       return false;
-    const double beta = (rho_new / rho) * (alpha / omega);
-    p = r + beta * (p - omega * v);
-    y = M.solve(p);
-    v = A * y;
-    const double r0v = r0.dot(v);
-    if (r0v == 0.0)
-      return false;
-    alpha = rho_new / r0v;
-    sv = r - alpha * v;
-    if (sv.norm() <= tol * bn) {
-      x += alpha * y;
-      return x.allFinite();
+    V.col(0) = r / beta;
+    g.setZero();
+    g(0) = beta;
+    H.setZero();
+    int k = 0;
+    while (k < restart && *n_it < max_it) {
+      A(M.solve(V.col(k)), w);
+      for (int j = 0; j <= k; ++j) { // modified Gram-Schmidt
+        H(j, k) = V.col(j).dot(w);
+        w -= H(j, k) * V.col(j);
+      }
+      const double h_next = w.norm();
+      if (!std::isfinite(h_next))
+        return false;
+      for (int j = 0; j < k; ++j) { // previous Givens rotations
+        const double a = H(j, k), c = H(j + 1, k);
+        H(j, k) = cs(j) * a + sn(j) * c;
+        H(j + 1, k) = -sn(j) * a + cs(j) * c;
+      }
+      const double d = std::hypot(H(k, k), h_next);
+      if (d == 0.0)
+        return false;
+      cs(k) = H(k, k) / d;
+      sn(k) = h_next / d;
+      H(k, k) = d;
+      g(k + 1) = -sn(k) * g(k);
+      g(k) = cs(k) * g(k);
+      ++k;
+      ++*n_it;
+      if (h_next == 0.0 || std::abs(g(k)) <= tol * bn)
+        break;
+      V.col(k) = w / h_next;
     }
-    z = M.solve(sv);
-    t = A * z;
-    const double tt = t.squaredNorm();
-    if (tt == 0.0)
-      return false;
-    omega = t.dot(sv) / tt;
-    x += alpha * y + omega * z;
-    r = sv - omega * t;
-    rho = rho_new;
+    const Eigen::VectorXd y =
+        H.topLeftCorner(k, k).triangularView<Eigen::Upper>().solve(g.head(k));
+    x += M.solve(V.leftCols(k) * y);
     if (!x.allFinite())
       return false;
   }
-  return r.norm() <= tol * bn;
 }
+
+/// The part of the tangent that comes from the state-dependent coefficients (WLC kBT/p from the
+/// particle thickness, the area constraint's h_t, ...: ForceTerm::update_coefficients). Newton's
+/// equilibrium is R(x) = F(x; c(x)) = 0 (coefficients refreshed at every iterate); the terms'
+/// Hessians are those of F at frozen c, so without this part Newton converges only linearly
+/// (about 17 iterations per load step on the wlc_pow tube). Applied matrix-free as
+/// Kc v = -(F(x; c(x + e v)) - F(x; c(x - e v))) / (2 e) (central difference; the forces are
+/// linear in the coefficients, so the error is O(e^2) in c'''). Only the terms whose forces
+/// change when their coefficients are refreshed at a perturbed state take part (found once per
+/// solve); the luminal pressure's frozen factor is in add_pressure_jacobian() instead.
+class CoefficientCoupling {
+ public:
+  CoefficientCoupling(Scene& scene, const std::vector<int>& dof_of_free, bool skip_pressure)
+      : scene_(scene)
+      , dof_of_free_(dof_of_free)
+      , tmp_(scene.particles) {
+    const Positions& x = scene.particles.x;
+    const Eigen::Index n = x.cols();
+    scale_ = 1.0;
+    if (n > 0)
+      scale_ = std::max(1e-300, (x.colwise() - x.rowwise().mean()).cwiseAbs().maxCoeff());
+    // Probe: refresh every term's coefficients at a perturbed state, compare its forces at x.
+    Positions dxp(3, n);
+    for (Eigen::Index i = 0; i < n; ++i)
+      for (int c = 0; c < 3; ++c)
+        dxp(c, i) = 1e-3 * scale_ * std::sin(0.7 * static_cast<double>(3 * i + c) + 0.3);
+    set_state(dxp, 1.0);
+    Positions f0(3, n), f1(3, n);
+    for (const auto& term : scene.terms) {
+      if (skip_pressure && dynamic_cast<const LuminalPressure*>(term.get()))
+        continue;
+      f0.setZero();
+      term->add_forces(x, f0);
+      term->update_coefficients(tmp_);
+      f1.setZero();
+      term->add_forces(x, f1);
+      term->update_coefficients(scene.particles);
+      if ((f1 - f0).cwiseAbs().maxCoeff() > 0.0)
+        terms_.push_back(term.get());
+    }
+    f_plus_.resize(3, n);
+    f_minus_.resize(3, n);
+    dir_.resize(3, n);
+  }
+
+  bool active() const { return !terms_.empty(); }
+
+  /// out += Kc v (v, out over the free DOFs).
+  void add(const Eigen::VectorXd& v, Eigen::VectorXd& out) {
+    const double vmax = v.cwiseAbs().maxCoeff();
+    if (!(vmax > 0.0))
+      return;
+    const double e = 1e-6 * scale_ / vmax;
+    dir_.setZero();
+    for (std::size_t k = 0; k < dof_of_free_.size(); ++k)
+      dir_.data()[dof_of_free_[k]] = v[static_cast<Eigen::Index>(k)];
+    forces_at(dir_, e, f_plus_);
+    forces_at(dir_, -e, f_minus_);
+    for (Term* t : terms_)
+      t->update_coefficients(scene_.particles);
+    const double c = -0.5 / e;
+    for (std::size_t k = 0; k < dof_of_free_.size(); ++k) {
+      const int d = dof_of_free_[k];
+      out[static_cast<Eigen::Index>(k)] += c * (f_plus_.data()[d] - f_minus_.data()[d]);
+    }
+  }
+
+ private:
+  using Term = ForceTerm;
+  void set_state(const Positions& dir, double e) {
+    tmp_.x = scene_.particles.x + e * dir;
+    if (scene_.thickness_model)
+      scene_.thickness_model(tmp_.x, tmp_.thickness, tri_h_);
+    else
+      tmp_.thickness = scene_.particles.thickness;
+  }
+  void forces_at(const Positions& dir, double e, Positions& f) {
+    set_state(dir, e);
+    f.setZero();
+    for (Term* t : terms_) {
+      t->update_coefficients(tmp_);
+      t->add_forces(scene_.particles.x, f);
+    }
+  }
+
+  Scene& scene_;
+  const std::vector<int>& dof_of_free_;
+  Particles tmp_;
+  Eigen::VectorXd tri_h_;
+  double scale_ = 1.0;
+  std::vector<Term*> terms_;
+  Positions f_plus_, f_minus_, dir_;
+};
 
 } // namespace
 
+struct NewtonSolver::Factorization {
+  Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> lu;
+  SparsityPattern pattern; // of the last analyzePattern
+  bool analyzed = false;
+  bool valid = false;        // lu is a successful factorization of dimension dof_of_free.size()
+  bool stale = false;        // GMRES needed many iterations with it: refactor at the next use
+  std::vector<int> dof_of_free; // the free DOFs it was computed for
+};
+
 SolveReport NewtonSolver::solve(Scene& scene, const Constraints& constraints) {
   using SpMat = Eigen::SparseMatrix<double>;
+  if (!factorization_)
+    factorization_ = std::make_shared<Factorization>();
+  Factorization& fac = *factorization_;
   SolveReport report;
   Particles& p = scene.particles;
   const Eigen::Index n = p.size();
@@ -191,22 +317,19 @@ SolveReport NewtonSolver::solve(Scene& scene, const Constraints& constraints) {
     return report;
   }
 
+  CoefficientCoupling coupling(scene, dof_of_free, options_.full_pressure_jacobian);
   Triplets triplets;
   Triplets reduced;
   SpMat K(n_free, n_free), Ks(n_free, n_free), shift(n_free, n_free);
   shift.setIdentity();
-  Eigen::SimplicialLDLT<SpMat> ldlt, ldlt_pre;
-  SpMat Sym;
-  bool sym_analyzed = false;
-  SparsityPattern last_sym_pattern;
-  Eigen::SparseLU<SpMat, Eigen::COLAMDOrdering<int>> lu;
+  Eigen::SimplicialLDLT<SpMat> ldlt;
   Eigen::VectorXd rhs(n_free), dx(n_free);
-  Positions x0(3, n), ftrial(3, n);
+  Positions x0(3, n), ftrial(3, n), x_trial(3, n);
   double mu = 0.0; // Levenberg-Marquardt shift, kept between iterations and relaxed on success
-  bool analyzed = false, lu_analyzed = false;
+  bool analyzed = false;
   bool force_shift = false; // the last exact Newton step failed its line search
   int n_retries = 0;
-  SparsityPattern last_pattern, last_lu_pattern;
+  SparsityPattern last_pattern;
 
   for (int it = 1; it <= options_.max_iterations; ++it) {
     if (res.relative <= options_.tolerance) {
@@ -249,45 +372,70 @@ SolveReport NewtonSolver::solve(Scene& scene, const Constraints& constraints) {
     // in axial compression); if that fails (singular, or its line search fails) the smallest
     // Levenberg-Marquardt shift that gives a positive definite matrix.
     bool factored = false;
+    // Inexact Newton: the linear residual is a fraction of the force residual (forcing term
+    // min(1e-4, 0.1 r), r the relative force residual), which keeps the convergence quadratic;
+    // the stopping test is on the true force residual as before.
+    const double linear_tolerance = std::clamp(0.1 * res.relative, 1e-12, 1e-4);
     bool plain = options_.allow_saddle && mu == 0.0 && !force_shift;
     for (int attempt = 0; attempt < 30; ++attempt) {
       Ks = mu > 0.0 ? SpMat(K + mu * shift) : K;
+      // The full tangent: Ks plus the coefficient coupling (matrix-free).
+      const auto apply_k = [&](const Eigen::VectorXd& v, Eigen::VectorXd& out) {
+        out.noalias() = Ks * v;
+        if (coupling.active())
+          coupling.add(v, out);
+      };
+      // With the coupling, the direction from a factorization of Ks alone is refined by GMRES on
+      // the full tangent (that factorization as preconditioner); if GMRES fails, the frozen-
+      // coefficient direction is kept (the behaviour without the coupling).
+      const auto refine = [&](const auto& factorization) {
+        if (!coupling.active())
+          return;
+        Eigen::VectorXd d;
+        int n_it = 0;
+        if (gmres(apply_k, factorization, rhs, d, linear_tolerance, 30, 30, &n_it) &&
+            (plain || d.dot(rhs) > 0.0))
+          dx = d;
+        report.n_linear_iterations += n_it;
+      };
       if (!symmetric) {
-        // Fast path: BiCGSTAB on the full tangent, preconditioned by the LDLT of its symmetric
-        // part (a few times cheaper than SparseLU on a tube, whose periodic seam fills the LU).
-        {
-          Sym = SpMat(0.5 * (Ks + SpMat(Ks.transpose())));
-          Sym.makeCompressed();
-          if (!sym_analyzed || !last_sym_pattern.matches(Sym)) {
-            ldlt_pre.analyzePattern(Sym);
-            sym_analyzed = true;
-            last_sym_pattern.assign(Sym);
-          }
-          ldlt_pre.factorize(Sym);
-          ++report.n_factorizations;
-          int n_it = 0;
-          if (ldlt_pre.info() == Eigen::Success &&
-              ldlt_pre.vectorD().cwiseAbs().minCoeff() > 1e-14 * diag_scale &&
-              bicgstab(Ks, ldlt_pre, rhs, dx, 1e-11, 100, &n_it) && dx.allFinite() &&
-              (plain || dx.dot(rhs) > 0.0)) {
-            factored = true;
-            break;
-          }
-        }
+        // Non-symmetric tangent (follower pressure): GMRES on the current tangent preconditioned
+        // by the last sparse LU (kept across iterations and load steps, refreshed when GMRES
+        // needs many iterations); if that fails, a fresh LU of the current tangent, whose solve
+        // is the step. Refactorizing every iteration (SparseLU) or BiCGSTAB preconditioned by the
+        // LDLT of the symmetric part (which broke down at the first iteration of most load steps)
+        // cost 5-10x more on the table-1 tube (docs/dpd-quasi-static.md "Speed").
         Ks.makeCompressed();
-        if (!lu_analyzed || !last_lu_pattern.matches(Ks)) {
-          lu.analyzePattern(Ks);
-          lu_analyzed = true;
-          last_lu_pattern.assign(Ks);
+        bool ok = false;
+        if (fac.valid && !fac.stale && fac.dof_of_free == dof_of_free) {
+          int n_it = 0;
+          ok = gmres(apply_k, fac.lu, rhs, dx, linear_tolerance, 20, 20, &n_it) &&
+               (plain || dx.dot(rhs) > 0.0);
+          report.n_linear_iterations += n_it;
+          if (n_it > 12)
+            fac.stale = true;
         }
-        lu.factorize(Ks);
-        ++report.n_factorizations;
-        if (lu.info() == Eigen::Success) {
-          dx = lu.solve(rhs);
-          if (dx.allFinite() && (plain || dx.dot(rhs) > 0.0)) {
-            factored = true;
-            break;
+        if (!ok) {
+          if (!fac.analyzed || !fac.pattern.matches(Ks)) {
+            fac.lu.analyzePattern(Ks);
+            fac.analyzed = true;
+            fac.pattern.assign(Ks);
           }
+          fac.lu.factorize(Ks);
+          ++report.n_factorizations;
+          fac.valid = fac.lu.info() == Eigen::Success;
+          fac.stale = false;
+          fac.dof_of_free = dof_of_free;
+          if (fac.valid) {
+            dx = fac.lu.solve(rhs);
+            ok = dx.allFinite() && (plain || dx.dot(rhs) > 0.0);
+            if (ok)
+              refine(fac.lu);
+          }
+        }
+        if (ok) {
+          factored = true;
+          break;
         }
         plain = false;
         mu = mu > 0.0 ? 10.0 * mu : 1e-10 * diag_scale;
@@ -306,6 +454,7 @@ SolveReport NewtonSolver::solve(Scene& scene, const Constraints& constraints) {
                  : ldlt.vectorD().minCoeff() > 0.0)) {
         dx = ldlt.solve(rhs);
         if (dx.allFinite() && (plain || dx.dot(rhs) > 0.0)) {
+          refine(ldlt);
           factored = true;
           break;
         }
@@ -321,7 +470,10 @@ SolveReport NewtonSolver::solve(Scene& scene, const Constraints& constraints) {
       return report;
     }
 
-    // Backtracking line search with frozen coefficients.
+    // Backtracking line search: Armijo on the energy at frozen coefficients (conservative scenes)
+    // or a decrease of the force residual; with the coefficient coupling the residual of a trial
+    // point is taken with its coefficients refreshed (the residual Newton is solving for).
+    bool refreshed = false; // coefficients are those of a trial point, not of x0
     x0 = p.x;
     const double slope = dx.dot(rhs); // -dE/dalpha at alpha = 0
     const double r0 = free_norm(p.f, constraints);
@@ -337,6 +489,13 @@ SolveReport NewtonSolver::solve(Scene& scene, const Constraints& constraints) {
         last_reject = "check: " + bad;
         continue;
       }
+      if (refreshed) { // back to the coefficients of x0 for the energy test
+        std::swap(p.x, x_trial);
+        p.x = x0;
+        scene.update_state();
+        std::swap(p.x, x_trial);
+        refreshed = false;
+      }
       const double e = scene.energy(p.x);
       if (!std::isfinite(e)) {
         last_reject = "non-finite energy";
@@ -345,6 +504,10 @@ SolveReport NewtonSolver::solve(Scene& scene, const Constraints& constraints) {
       if (scene.conservative && slope > 0.0 && e <= energy - 1e-4 * alpha * slope) {
         accepted = true;
         break;
+      }
+      if (coupling.active()) {
+        scene.update_state();
+        refreshed = true;
       }
       ftrial.setZero();
       for (const auto& term : scene.terms)
@@ -355,6 +518,10 @@ SolveReport NewtonSolver::solve(Scene& scene, const Constraints& constraints) {
         break;
       }
       last_reject = "no decrease of energy or residual";
+    }
+    if (!accepted && refreshed) {
+      p.x = x0;
+      scene.update_state();
     }
     if (!accepted && plain) {
       // The exact Newton step did not reduce the residual: retry this iteration shifted.

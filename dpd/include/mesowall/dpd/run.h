@@ -25,6 +25,12 @@ struct RunOptions {
   double stretch_tolerance = 1e-7; ///< on the middle-third lambda_z (absolute)
   double force_tolerance = 1e-7;   ///< on the section force, relative to max(|f|, mu0 H l0)
   int max_matching_iterations = 12;
+  /// Load-step predictor: when the end loads of a step continue those of the last two converged
+  /// steps along the same direction, the first guess is the linear extrapolation of the two last
+  /// converged states (x_k + r (x_k - x_{k-1}), r the ratio of the load increments) instead of
+  /// x_k. It is used only if its relative force residual under the new loads is below that of x_k;
+  /// a step that fails from it is redone from x_k. The converged states satisfy the same tolerance.
+  bool predictor = true;
 };
 
 /// Result of a quasi-static run.

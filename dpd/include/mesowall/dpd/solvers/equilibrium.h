@@ -22,6 +22,7 @@ struct SolveReport {
   double load_scale = std::numeric_limits<double>::quiet_NaN(); ///< mN
   double energy = std::numeric_limits<double>::quiet_NaN();     ///< mJ
   int n_factorizations = 0;                                     ///< Newton only
+  int n_linear_iterations = 0; ///< Newton only: GMRES iterations (non-symmetric tangent)
   std::string failure; ///< why it did not converge (iteration, term, particle)
 };
 
@@ -73,6 +74,12 @@ class NewtonSolver : public EquilibriumSolver {
   using EquilibriumSolver::EquilibriumSolver;
   std::string name() const override { return "newton"; }
   SolveReport solve(Scene& scene, const Constraints& constraints) override;
+
+ private:
+  /// The last sparse LU of a non-symmetric tangent, kept across iterations and load steps as the
+  /// preconditioner of GMRES on the current tangent (newton.cc).
+  struct Factorization;
+  std::shared_ptr<Factorization> factorization_;
 };
 
 /// FIRE (Bitzek et al. 2006) with semi-implicit Euler steps, coefficient refresh every iteration.
