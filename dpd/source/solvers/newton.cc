@@ -172,6 +172,44 @@ bool gmres(const Op& A, const Preconditioner& M, const Eigen::VectorXd& b, Eigen
   }
 }
 
+/// Assembles triplets into a compressed matrix. When the (row, col) sequence is the one of the
+/// previous call (the usual case: it changes only when a tension-only fibre goes slack or taut),
+/// the values are scattered into the existing storage through a map instead of
+/// setFromTriplets(), which re-sorts ~1e5 triplets (1.6 ms per Newton iteration on the table-1
+/// tube). Duplicates are summed in triplet order either way, so the matrix is the same.
+class TripletAssembler {
+ public:
+  void assemble(const Triplets& t, Eigen::SparseMatrix<double>& K) {
+    bool same = t.size() == rows_.size() && K.isCompressed();
+    for (std::size_t i = 0; same && i < t.size(); ++i)
+      same = t[i].row() == rows_[i] && t[i].col() == cols_[i];
+    if (same) {
+      double* v = K.valuePtr();
+      std::fill(v, v + K.nonZeros(), 0.0);
+      for (std::size_t i = 0; i < t.size(); ++i)
+        v[slot_[i]] += t[i].value();
+      return;
+    }
+    K.setFromTriplets(t.begin(), t.end());
+    K.makeCompressed();
+    rows_.resize(t.size());
+    cols_.resize(t.size());
+    slot_.resize(t.size());
+    const int* outer = K.outerIndexPtr();
+    const int* inner = K.innerIndexPtr();
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      rows_[i] = t[i].row();
+      cols_[i] = t[i].col();
+      const int* b = inner + outer[cols_[i]];
+      const int* e = inner + outer[cols_[i] + 1];
+      slot_[i] = static_cast<int>(std::lower_bound(b, e, rows_[i]) - inner);
+    }
+  }
+
+ private:
+  std::vector<int> rows_, cols_, slot_;
+};
+
 /// The part of the tangent that comes from the state-dependent coefficients (WLC kBT/p from the
 /// particle thickness, the area constraint's h_t, ...: ForceTerm::update_coefficients). Newton's
 /// equilibrium is R(x) = F(x; c(x)) = 0 (coefficients refreshed at every iterate); the terms'
@@ -320,6 +358,7 @@ SolveReport NewtonSolver::solve(Scene& scene, const Constraints& constraints) {
   CoefficientCoupling coupling(scene, dof_of_free, options_.full_pressure_jacobian);
   Triplets triplets;
   Triplets reduced;
+  TripletAssembler assembler;
   SpMat K(n_free, n_free), Ks(n_free, n_free), shift(n_free, n_free);
   shift.setIdentity();
   Eigen::SimplicialLDLT<SpMat> ldlt;
@@ -358,7 +397,7 @@ SolveReport NewtonSolver::solve(Scene& scene, const Constraints& constraints) {
     }
     for (int k = 0; k < n_free; ++k)
       reduced.emplace_back(k, k, 0.0);
-    K.setFromTriplets(reduced.begin(), reduced.end());
+    assembler.assemble(reduced, K);
     double diag_scale = 0.0;
     for (int k = 0; k < n_free; ++k)
       diag_scale = std::max(diag_scale, std::abs(K.coeff(k, k)));
