@@ -238,7 +238,7 @@ class CoefficientCoupling {
     set_state(dxp, 1.0);
     Positions f0(3, n), f1(3, n);
     for (const auto& term : scene.terms) {
-      if (skip_pressure && dynamic_cast<const LuminalPressure*>(term.get()))
+      if (n == 0 || (skip_pressure && dynamic_cast<const LuminalPressure*>(term.get())))
         continue;
       f0.setZero();
       term->add_forces(x, f0);

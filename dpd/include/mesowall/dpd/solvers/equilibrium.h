@@ -31,8 +31,8 @@ struct EquilibriumOptions {
   double tolerance = 1e-8; ///< on the relative residual
   int max_iterations = 200;
   bool verbose = false;
-  /// Newton: use the full non-symmetric load stiffness of a LuminalPressure term (SparseLU)
-  /// instead of the symmetric part its add_hessian() gives (SimplicialLDLT).
+  /// Newton: use the full non-symmetric load stiffness of a LuminalPressure term (GMRES with a
+  /// sparse LU) instead of the symmetric part its add_hessian() gives (SimplicialLDLT).
   bool full_pressure_jacobian = true;
   /// Newton: take the exact (unshifted) Newton step first, even where the tangent is indefinite,
   /// judging it by the force residual; the Levenberg-Marquardt shift is used only when that step
@@ -62,13 +62,16 @@ class EquilibriumSolver {
 
 /// Newton-Raphson on the total energy. Each iteration: refresh coefficients (update_state), sparse
 /// Hessian of the free DOFs from every term with has_hessian() (terms without one contribute
-/// nothing). The follower pressure load stiffness is included in full (non-symmetric, SparseLU
-/// with COLAMD ordering) unless options.full_pressure_jacobian is false (then its symmetric part,
-/// SimplicialLDLT); otherwise SimplicialLDLT. If the factorization fails or D has a non-positive
-/// entry, a diagonal shift mu I is added and increased tenfold until the factor is positive
-/// definite (Levenberg-Marquardt). Backtracking line search: a step length is accepted when every
-/// term's check() passes, the energy is finite and either the energy satisfies Armijo's condition
-/// or the force-residual norm decreases.
+/// nothing), plus the derivative of the state-dependent coefficients (matrix-free, central
+/// differences; newton.cc CoefficientCoupling). The follower pressure load stiffness is included
+/// in full (non-symmetric) unless options.full_pressure_jacobian is false (then its symmetric
+/// part). Non-symmetric tangents: GMRES preconditioned by the last sparse LU (COLAMD), kept across
+/// iterations and solves, a fresh LU when GMRES fails; symmetric ones: SimplicialLDLT (with GMRES
+/// on the coupled tangent when coefficients take part). If the factorization fails or (shifted
+/// case) D has a non-positive entry, a diagonal shift mu I is added and increased tenfold
+/// (Levenberg-Marquardt). Inexact Newton: linear tolerance min(1e-4, 0.1 r). Backtracking line
+/// search: a step length is accepted when every term's check() passes, the energy is finite and
+/// either the energy satisfies Armijo's condition or the force-residual norm decreases.
 class NewtonSolver : public EquilibriumSolver {
  public:
   using EquilibriumSolver::EquilibriumSolver;
