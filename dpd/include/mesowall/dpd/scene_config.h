@@ -19,6 +19,9 @@ struct MatrixConfig {
   double k_a = -1.0;        ///< area-constraint coefficient (kPa); negative: default k_a = mu0
   double l_max_ratio = 5.0; ///< l_max / l0 of the WLC springs
   double pow_exponent = 2;  ///< m of eq. 2.8
+  /// Stabilising hinge bending stiffness D of the matrix surface (mN mm; MatrixBending, not in
+  /// the paper); 0: the term is absent.
+  double bending_stiffness = 0.0;
 };
 
 /// One collagen family's HGO parameters (eq. 2.11).
