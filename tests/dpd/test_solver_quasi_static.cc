@@ -192,6 +192,44 @@ TEST(SolverQuasiStatic, ImpossibleLoadStopsWithClearMessage) {
   EXPECT_LT(c.load->factor, 1.0);
 }
 
+TEST(SolverQuasiStatic, FailingLoadStepStopsWithinItsIterationBudget) {
+  // No equilibrium (F = 1.5 > Tmax): the load step must give up after at most
+  // N + 2 max_cuts min(N, max(20, N/8)) solver iterations (load_stepping.h), say which limit it
+  // hit, and leave the solver's own iteration limit unchanged.
+  Chain c(3, 1, true);
+  c.springs->t_max = 1.0;
+  c.springs->s = 0.1;
+  EquilibriumOptions o;
+  o.tolerance = 1e-10;
+  o.max_iterations = 200;
+  NewtonSolver newton(o);
+  LoadApplier apply = [&](Scene&, const LoadStep& load, const LoadStep&, Constraints& cons) {
+    c.load->factor = load.edge_force_mN;
+    cons = c.constraints;
+  };
+  LoadStep from, to;
+  to.edge_force_mN = 1.5;
+  const int max_cuts = 8, budget = 200 + 2 * max_cuts * 25;
+  try {
+    solve_load_step(c.scene, newton, apply, from, to, 3, max_cuts);
+    FAIL() << "an impossible load step was reported as converged";
+  } catch (const DivergenceError& e) {
+    const std::string m = e.what();
+    std::printf("message: %s\n", m.c_str());
+    const auto at = m.find(" step cuts and ");
+    ASSERT_NE(at, std::string::npos) << m;
+    const int iterations = std::stoi(m.substr(at + 15));
+    EXPECT_LE(iterations, budget);
+    EXPECT_TRUE(m.find("minimum 2^-8") != std::string::npos ||
+                m.find("more than 16 cuts") != std::string::npos)
+        << m;
+    EXPECT_NE(m.find("load step 3"), std::string::npos);
+    EXPECT_NE(m.find("particle"), std::string::npos);
+  }
+  EXPECT_EQ(newton.options().max_iterations, 200);
+  EXPECT_LT(c.load->factor, 1.0);
+}
+
 TEST(SolverQuasiStatic, FireStepFollowsTheStiffestTerm) {
   Chain c(4, 0, true);
   auto stiff = std::make_unique<MockSprings>();

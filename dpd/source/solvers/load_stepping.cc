@@ -1,5 +1,6 @@
 #include <mesowall/dpd/solvers/load_stepping.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <sstream>
@@ -30,6 +31,15 @@ std::string describe(const LoadStep& load) {
   return s.str();
 }
 
+namespace {
+/// Restores a solver's iteration limit on scope exit.
+struct IterationLimitGuard {
+  EquilibriumSolver& solver;
+  int saved;
+  ~IterationLimitGuard() { solver.options().max_iterations = saved; }
+};
+} // namespace
+
 LoadStepOutcome solve_load_step(Scene& scene, EquilibriumSolver& solver, const LoadApplier& apply,
                                 const LoadStep& from, const LoadStep& to, int step_index,
                                 int max_cuts, bool verbose) {
@@ -39,6 +49,13 @@ LoadStepOutcome solve_load_step(Scene& scene, EquilibriumSolver& solver, const L
   double t = 0.0, dt = 1.0;
   int cuts_in_a_row = 0;
   Constraints constraints;
+  // Limits (load_stepping.h): the first attempt gets the solver's own iteration limit N; after a
+  // failure every attempt gets retry_iterations; the load step fails after max_cuts cuts in a
+  // row (minimum increment) or 2 max_cuts cuts in all: at most N + 2 max_cuts retry_iterations
+  // iterations.
+  const IterationLimitGuard guard{solver, solver.options().max_iterations};
+  const int first_iterations = std::max(1, guard.saved);
+  const int retry_iterations = std::min(first_iterations, std::max(20, first_iterations / 8));
   while (t < 1.0) {
     const double t_next = std::min(1.0, t + dt);
     const LoadStep current = interpolate(from, to, t);
@@ -46,6 +63,7 @@ LoadStepOutcome solve_load_step(Scene& scene, EquilibriumSolver& solver, const L
     x_saved = p.x;
     constraints.resize(p.size());
     apply(scene, target, current, constraints);
+    solver.options().max_iterations = out.n_cuts == 0 ? first_iterations : retry_iterations;
     SolveReport rep = solver.solve(scene, constraints);
     out.iterations += rep.iterations;
     if (rep.converged) {
@@ -69,13 +87,19 @@ LoadStepOutcome solve_load_step(Scene& scene, EquilibriumSolver& solver, const L
     scene.update_state();
     scene.compute_forces();
     const double min_increment = std::ldexp(1.0, -max_cuts);
-    if (cuts_in_a_row > max_cuts || 0.5 * dt < min_increment * (1.0 - 1e-12) ||
-        out.n_cuts > 4 * max_cuts + 16) {
+    const bool too_small = cuts_in_a_row > max_cuts || 0.5 * dt < min_increment * (1.0 - 1e-12);
+    const bool too_many = out.n_cuts > 2 * max_cuts;
+    if (too_small || too_many) {
       std::ostringstream s;
       s << "load step " << step_index << " (" << describe(to) << ") did not converge after "
-        << out.n_cuts << " step cuts (smallest increment 2^-" << max_cuts
-        << " of the step); last attempt from sub-load " << t << " to " << t_next << " with "
-        << solver.name() << ": " << rep.failure;
+        << out.n_cuts << " step cuts and " << out.iterations << " " << solver.name()
+        << " iterations (";
+      if (too_small)
+        s << "the increment reached its minimum 2^-" << max_cuts << " of the step";
+      else
+        s << "more than " << 2 * max_cuts << " cuts";
+      s << "); last attempt from sub-load " << t << " to " << t_next << " with " << solver.name()
+        << ": " << rep.failure;
       out.report = rep;
       throw DivergenceError(s.str(), step_index);
     }

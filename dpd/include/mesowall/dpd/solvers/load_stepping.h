@@ -48,10 +48,17 @@ struct LoadStepOutcome {
 
 /// Brings the scene from its converged state at load `from` to equilibrium at `to`. On a failed
 /// solve (non-finite forces, check() failure, residual growth, no convergence) the state is
-/// restored and the increment halved (after a success it doubles again, up to the whole step);
-/// an increment below 2^-max_cuts of the step, or more than 4 max_cuts + 16 cuts, fails. Throws
-/// DivergenceError (naming step_index, the iteration, term and particle) when the cuts are
-/// exhausted; the scene is then left at the last converged sub-step.
+/// restored and the increment halved (after a success it doubles again, up to the whole step).
+/// Bounded so that a failing run stops quickly: the first attempt gets the solver's own iteration
+/// limit N, every attempt after a failure min(N, max(20, N/8)) iterations (a cut sub-step starts
+/// near its equilibrium: Newton needs a few iterations there, not N), and the load step fails
+/// when the increment would fall below 2^-max_cuts of the step (more than max_cuts cuts in a
+/// row) or after more than 2 max_cuts cuts in all: at most N + 2 max_cuts min(N, max(20, N/8))
+/// iterations (600 for Newton's N = 200 and max_cuts = 8; it was up to 49 N before).
+/// Throws DivergenceError (naming step_index, the number of cuts and iterations, which limit was
+/// hit, and the last attempt's failure with its iteration, term and particle); the scene is then
+/// left at the last converged sub-step and nothing of the failed step is reported converged. The
+/// solver's iteration limit is restored on return.
 LoadStepOutcome solve_load_step(Scene& scene, EquilibriumSolver& solver, const LoadApplier& apply,
                                 const LoadStep& from, const LoadStep& to, int step_index,
                                 int max_cuts = 8, bool verbose = false);
