@@ -39,6 +39,8 @@ const std::vector<std::pair<std::string, double>>& units_of(Dim d) {
   static const std::vector<std::pair<std::string, double>> force{
       {"mN", 1.0}, {"N", 1000.0}, {"uN", 1e-3}, {"µN", 1e-3}};
   static const std::vector<std::pair<std::string, double>> stiffness{{"mN/mm", 1.0}, {"N/m", 1.0}};
+  static const std::vector<std::pair<std::string, double>> energy{
+      {"mN*mm", 1.0}, {"uJ", 1.0}, {"µJ", 1.0}, {"mJ", 1000.0}, {"N*m", 1e6}};
   static const std::vector<std::pair<std::string, double>> angle{{"deg", 1.0},
                                                                  {"rad", 180.0 / M_PI}};
   static std::vector<std::pair<std::string, double>> both = [] {
@@ -61,6 +63,8 @@ const std::vector<std::pair<std::string, double>>& units_of(Dim d) {
     return stiffness;
   case Dim::angle:
     return angle;
+  case Dim::energy:
+    return energy;
   }
   return none;
 }
@@ -86,6 +90,8 @@ std::string default_unit(Dim d) {
     return "mN/mm";
   case Dim::angle:
     return "deg";
+  case Dim::energy:
+    return "mN*mm";
   default:
     return "";
   }
@@ -279,6 +285,9 @@ const std::vector<EntryDef>& entry_table() {
       {"dpd", "pow exponent", "2", Q(Dim::none, 0, inf, false), "m of eq. 2.8"},
       {"dpd", "k_mf", "default", Q(Dim::stiffness, 0, inf, false, "default"),
        "fibre-matrix binding; default 1e4 mu0 H"},
+      {"dpd", "matrix bending stiffness", "0", Q(Dim::energy, 0, inf, true),
+       "stabilising hinge bending D of the matrix surface (mN*mm, not in the paper; 0: term "
+       "absent; docs/dpd-engine.md)"},
       {"dpd", "solver", "newton", S("newton|fire|verlet"), "quasi-static method"},
       {"dpd", "force tolerance", "1e-8", Q(Dim::none, 0, 1, false),
        "relative force residual max|f_i| / max|applied f_i|"},
@@ -596,6 +605,7 @@ Case to_case(dealii::ParameterHandler& prm, const Locations& loc, const std::str
   }
   c.dpd.l_max_ratio = qty("dpd", "l_max ratio", Dim::none);
   c.dpd.pow_exponent = qty("dpd", "pow exponent", Dim::none);
+  c.dpd.bending_stiffness = qty("dpd", "matrix bending stiffness", Dim::energy);
   {
     const std::string v = get("dpd", "k_mf");
     c.dpd.k_mf = v == "default" ? -1.0 : parse_quantity(v, Dim::stiffness);

@@ -95,6 +95,27 @@ TEST(CaseParser, MmHgAndMicrometresConvertToKpaAndMm) {
   EXPECT_NEAR(scene.load_path.back().pressure_kPa, 19.9983, 1e-4);
 }
 
+TEST(CaseParser, MatrixBendingStiffnessIsAnEnergyDefaultingToAbsent) {
+  const Case c0 = parse_case_string(kMinimalTube, "small.prm");
+  EXPECT_EQ(c0.dpd.bending_stiffness, 0.0);
+  EXPECT_EQ(c0.to_scene_config().matrix.bending_stiffness, 0.0);
+  // 1 mJ = 1000 mN mm; 1 uJ = 1 mN mm
+  for (const auto& [value, expected] : std::vector<std::pair<std::string, double>>{
+           {"2.5 mN*mm", 2.5}, {"0.003 mJ", 3.0}, {"4 uJ", 4.0}, {"7", 7.0}}) {
+    const std::string t =
+        kMinimalTube + "subsection dpd\n  set matrix bending stiffness = " + value + "\nend\n";
+    const Case c = parse_case_string(t, "small.prm");
+    EXPECT_NEAR(c.dpd.bending_stiffness, expected, 1e-12 * expected) << value;
+    EXPECT_NEAR(c.to_scene_config().matrix.bending_stiffness, expected, 1e-12 * expected);
+  }
+  const std::string bad =
+      kMinimalTube + "subsection dpd\n  set matrix bending stiffness = -1 mN*mm\nend\n";
+  EXPECT_THROW(parse_case_string(bad, "small.prm"), CaseError);
+  const std::string unit =
+      kMinimalTube + "subsection dpd\n  set matrix bending stiffness = 1 kPa\nend\n";
+  EXPECT_THROW(parse_case_string(unit, "small.prm"), CaseError);
+}
+
 TEST(CaseParser, AngleInRadiansConvertsToDegrees) {
   const Case c =
       parse_case_string(with(kMinimalTube, "set alpha = 30 deg", "set alpha = 0.5 rad"), "x.prm");

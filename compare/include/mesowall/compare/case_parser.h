@@ -33,7 +33,16 @@ class CaseError : public std::runtime_error {
 /// A physical quantity with an optional unit, converted to the SPEC §1 unit of its dimension.
 class QuantityPattern : public dealii::Patterns::PatternBase {
  public:
-  enum class Dimension { none, length, pressure, force, pressure_or_force, stiffness, angle };
+  enum class Dimension {
+    none,
+    length,
+    pressure,
+    force,
+    pressure_or_force,
+    stiffness,
+    angle,
+    energy
+  };
   /// Accepts values in [min, max] (min excluded if !min_inclusive), in units of dimension d; a
   /// non-empty keyword (e.g. "default") is accepted as well.
   QuantityPattern(Dimension d, double min, double max, bool min_inclusive = true,
