@@ -710,13 +710,19 @@ Case parse_case_string(const std::string& text, const std::string& file_name) {
   return to_case(prm, loc, file_name);
 }
 
-Case parse_case_file(const std::string& path) {
+std::string read_case_text(const std::string& path) {
   std::ifstream in(path);
   if (!in)
     throw CaseError(path, 0, "-", "cannot open the case file", path);
   std::ostringstream s;
   s << in.rdbuf();
-  return parse_case_string(s.str(), path);
+  if (in.bad())
+    throw CaseError(path, 0, "-", "cannot read the case file", path);
+  return s.str();
+}
+
+Case parse_case_file(const std::string& path) {
+  return parse_case_string(read_case_text(path), path);
 }
 
 std::string case_template() {

@@ -409,12 +409,7 @@ PeelCase parse_peel_case_string(const std::string& text_in, const std::string& f
 }
 
 PeelCase parse_peel_case_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in)
-    throw CaseError(path, 0, "-", "cannot open the file", path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return parse_peel_case_string(s.str(), path);
+  return parse_peel_case_string(read_case_text(path), path);
 }
 
 std::string peel_case_template() {

@@ -39,6 +39,54 @@ int middle_ring(const TubeRegions& r) {
   return best;
 }
 
+/// Axial sum of the total force (internal + external terms) on the particles above the cut:
+/// zero at exact equilibrium. It is the part of the measured middle-section force that is only
+/// the Newton residual, i.e. the accuracy to which that force is known in this state.
+double section_residual(const Scene& scene, double z_cut) {
+  const Positions& x = scene.particles.x;
+  Positions f = Positions::Zero(3, x.cols());
+  for (const auto& term : scene.terms)
+    term->add_forces(x, f);
+  double s = 0.0;
+  for (Eigen::Index i = 0; i < x.cols(); ++i)
+    if (scene.mesh.X0(2, i) > z_cut)
+      s += f(2, i);
+  return s;
+}
+
+/// Root find of g(end force) = middle-section force - target, g increasing with slope ~1 (the
+/// end-ring force minus the axial pressure load on the end transitions reaches the middle).
+/// Secant steps inside a bracket [lo, hi] with g(lo) < 0 < g(hi) once one is known; a step that
+/// leaves the bracket (or a secant slope that is not positive and finite) is replaced by the
+/// bracket's midpoint (or by the fixed-point step of slope 1 while there is no bracket).
+class EndForceRootFind {
+public:
+  /// The next end force after measuring g(fa) = err.
+  double next(double fa, double err) {
+    if (err < 0 && (!has_lo_ || fa > lo_))
+      lo_ = fa, has_lo_ = true;
+    if (err > 0 && (!has_hi_ || fa < hi_))
+      hi_ = fa, has_hi_ = true;
+    double slope = 1.0; // d(end force)/d(section force)
+    if (has_prev_ && std::abs(err - err_prev_) > 0.0) {
+      const double s = (fa - fa_prev_) / (err - err_prev_);
+      if (std::isfinite(s) && s > 0.05 && s < 20.0)
+        slope = s;
+    }
+    fa_prev_ = fa;
+    err_prev_ = err;
+    has_prev_ = true;
+    double x = fa - slope * err;
+    if (has_lo_ && has_hi_ && !(x > lo_ && x < hi_))
+      x = 0.5 * (lo_ + hi_);
+    return x;
+  }
+
+private:
+  bool has_lo_ = false, has_hi_ = false, has_prev_ = false;
+  double lo_ = 0, hi_ = 0, fa_prev_ = 0, err_prev_ = 0;
+};
+
 } // namespace
 
 void pin_rigid_modes(const Scene& scene, Constraints& c) {
@@ -245,6 +293,8 @@ DpdRun run_quasi_static(Scene& scene, const RunOptions& options) {
       out = solve_load_step(scene, *solver, apply, previous, applied, static_cast<int>(k),
                             options.max_cuts, verbose);
       double e_prev = std::numeric_limits<double>::quiet_NaN(), m_prev = e_prev;
+      EndForceRootFind force_root;
+      double last_err = 0.0, last_floor = 0.0;
       for (; (match_stretch || match_force) && n_match < options.max_matching_iterations;
            ++n_match) {
         LoadStep next = applied;
@@ -266,17 +316,19 @@ DpdRun run_quasi_static(Scene& scene, const RunOptions& options) {
         } else {
           const double t = section_axial_force(scene, z_cut);
           const double err = t - load.axial_force_mN;
+          // The section force is known only to the equilibrium's residual through the
+          // section (Newton's force tolerance); below that floor a correction cannot be
+          // measured (at F = 0 the relative tolerance alone asks for ~1e-9 mN, below the
+          // ~2e-8 mN floor of a carotid at 60 mmHg, where the old secant ran out of steps).
+          const double floor = 2.0 * std::abs(section_residual(scene, z_cut));
+          last_err = err;
+          last_floor = floor;
           if (std::abs(err) <=
-              options.force_tolerance * std::max(std::abs(load.axial_force_mN), force_tol_scale))
+              std::max(options.force_tolerance *
+                           std::max(std::abs(load.axial_force_mN), force_tol_scale),
+                       floor))
             break;
-          // Secant on the end-ring force (fixed point for the first correction).
-          const double fa = applied.axial_force_mN;
-          double slope = 1.0; // d(end force)/d(section force)
-          if (std::isfinite(e_prev) && std::abs(t - m_prev) > 1e-14 * (1.0 + std::abs(t)))
-            slope = (fa - e_prev) / (t - m_prev);
-          e_prev = fa;
-          m_prev = t;
-          next.axial_force_mN = fa - slope * err;
+          next.axial_force_mN = force_root.next(applied.axial_force_mN, err);
         }
         const LoadStepOutcome more = solve_load_step(
             scene, *solver, apply, applied, next, static_cast<int>(k), options.max_cuts, verbose);
@@ -290,7 +342,11 @@ DpdRun run_quasi_static(Scene& scene, const RunOptions& options) {
                                   "): the middle-section " +
                                   (match_stretch ? "stretch" : "axial force") +
                                   " did not reach the requested value in " +
-                                  std::to_string(n_match) + " end-load corrections",
+                                  std::to_string(n_match) + " end-load corrections" +
+                                  (match_force ? " (last difference " + std::to_string(last_err) +
+                                                     " mN, residual floor " +
+                                                     std::to_string(last_floor) + " mN)"
+                                               : std::string()),
                               static_cast<int>(k));
     } catch (const DivergenceError& e) {
       run.failure = e.what();

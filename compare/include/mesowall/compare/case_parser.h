@@ -62,6 +62,10 @@ double parse_quantity(const std::string& value, QuantityPattern::Dimension d,
 /// Declares every case entry (with its pattern and documentation) in prm.
 void declare_case_parameters(dealii::ParameterHandler& prm);
 
+/// The whole text of a case file (model or peel case); throws CaseError (line 0, entry "-")
+/// naming the file when it cannot be opened or read.
+std::string read_case_text(const std::string& path);
+
 /// Parses and validates a case file; throws CaseError (nothing is computed or written).
 Case parse_case_file(const std::string& path);
 /// Same from text; file_name is used in the messages only.
