@@ -65,6 +65,10 @@ TEST(VerifyDpdCarotidLong, AgainstGohMembrane) {
       const double ez = max_relative(dpd.table, ref.table, "lambda_z");
       errors.emplace_back("lambda_z", ez);
       EXPECT_LE(ez, 0.02) << name;
+      // The prescribed (closed-vessel) force as the middle section carries it.
+      const double ef = max_of_range(dpd.table, ref.table, "axial_force_closed_mN");
+      errors.emplace_back("axial_force_closed_mN (of range)", ef);
+      EXPECT_LE(ef, 0.05) << name;
     }
     report(name, "membrane", dpd, errors);
   }

@@ -32,3 +32,32 @@ TEST(VerifyDpdSheet, EachAlphaBothMatrices) {
     EXPECT_LE(ey, 0.02) << name;
   }
 }
+
+// Four-fibre carotid force-length at 60 mmHg (paper fig. 5c, table 3, neo_hookean
+// matrix) against the GOH membrane, on the first force step (0 and 2 mN after the pressure
+// preload at zero axial force, in 2 preload steps instead of the case's 4 to keep the default
+// run fast): the zero-force state after the preload is where the end-force control used to run
+// out of corrections (the middle-section force is known only to the Newton residual, ~2e-8 mN;
+// the relative tolerance alone asked for 6e-9 mN at F = 0; 100 mmHg failed the same way). The
+// whole 0-18 mN paths of all four pressures (100 mmHg included, ~4x the CPU time of this check)
+// are checked in test_long_verify_dpd.cc. Goals (issue 4): outer diameter <= 2 %,
+// axial force within 5 % of its range; lambda_z (the f-l curve itself) <= 2 %.
+TEST(VerifyDpdCarotid, ForceLengthAt60mmHgFirstStepAgainstGohMembrane) {
+  for (const char* name : {"carotid_fl_p060"}) {
+    Case c = load_case(name);
+    ASSERT_EQ(c.loading.protocol, Protocol::axial_force) << name;
+    c.loading.max_load = 2.0; // mN
+    c.loading.n_steps = 1;
+    c.loading.n_preload_steps = 2;
+    const ModelResult dpd = run_ok(c, Model::dpd), ref = run_ok(c, Model::membrane);
+    ASSERT_EQ(dpd.table.rows.size(), 2u) << name;
+    const double ed = max_relative(dpd.table, ref.table, "outer_diameter_mm");
+    const double ez = max_relative(dpd.table, ref.table, "lambda_z");
+    const double ef = max_of_range(dpd.table, ref.table, "axial_force_closed_mN");
+    report(name, "membrane (0-2 mN)", dpd,
+           {{"outer_diameter_mm", ed}, {"lambda_z", ez}, {"axial_force_closed_mN (of range)", ef}});
+    EXPECT_LE(ed, 0.02) << name;
+    EXPECT_LE(ez, 0.02) << name;
+    EXPECT_LE(ef, 0.05) << name;
+  }
+}
