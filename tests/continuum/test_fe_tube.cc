@@ -139,13 +139,16 @@ TEST(FeTube, FourFibreStretchedTubeConvergesToThickWallUnderRefinement) {
 }
 
 /// The hard case (issue 3): two-fibre α = 30°, k2 = 524.6, open ends, 0 ... 20 kPa in the
-/// case's 10 load steps, with the case's FE settings (Q2, 2 × 16 cells, K = 1000 μ): every step
-/// converges, λθ reaches ≈ 1.9 and follows the thick wall.
+/// case's 10 load steps, with the case's FE settings (Q2, 2 × 16 cells, K = 1e5 μ as in
+/// cases/tube_a30_*.prm): every step converges, λθ reaches ≈ 1.9 and follows the thick wall.
+/// Issue 4's goal for the FE against the thick wall at the quick run's level: r_in, λθ and λz
+/// within 0.5 % (at the former K = 1000 μ λz was 1.02 % off: compressibility, not the mesh;
+/// measured at K = 1e5 μ: ≤ 0.02 %).
 TEST(FeTube, HardCaseTwoFibreAlpha30OpenTubeTo20kPaConverges) {
   const GohParameters p = GohParameters::two_fibre_tube(7.64, 996.6, 524.6, 30.0 * M_PI / 180.0);
   fe::FeTubeProblem pb;
   pb.material = p;
-  pb.material.bulk_modulus = 1000 * p.mu;
+  pb.material.bulk_modulus = 1e5 * p.mu;
   for (int k = 1; k <= 10; ++k)
     pb.loads.push_back(2.0 * k);
   pb.n_radial = 2;
@@ -156,13 +159,15 @@ TEST(FeTube, HardCaseTwoFibreAlpha30OpenTubeTo20kPaConverges) {
       ThickWallTube(GohMaterial(p), pb.R, pb.H, 256).sweep_pressure(pb.loads);
   const auto lt = run.table.column("lambda_theta"), lt_ex = exact.column("lambda_theta");
   const auto ri = run.table.column("r_in_mm"), ri_ex = exact.column("r_in_mm");
+  const auto lz = run.table.column("lambda_z"), lz_ex = exact.column("lambda_z");
   for (std::size_t k = 0; k < pb.loads.size(); ++k) {
     std::printf("P = %4.1f kPa: lambda_theta FE %.6f thick wall %.6f, r_in rel. diff %.2e, "
-                "%d Newton, %.2f s\n",
+                "lambda_z rel. diff %.2e, %d Newton, %.2f s\n",
                 pb.loads[k], lt[k], lt_ex[k], (ri[k] - ri_ex[k]) / ri_ex[k],
-                run.newton_iterations[k], run.step_seconds[k]);
+                (lz[k] - lz_ex[k]) / lz_ex[k], run.newton_iterations[k], run.step_seconds[k]);
     EXPECT_NEAR(ri[k] / ri_ex[k], 1.0, 5e-3);
     EXPECT_NEAR(lt[k] / lt_ex[k], 1.0, 5e-3);
+    EXPECT_NEAR(lz[k] / lz_ex[k], 1.0, 5e-3);
   }
   EXPECT_GT(lt.back(), 1.8);
   std::printf("%ld dofs, %d step cuts, %.2f s total\n", run.n_dofs, run.n_step_cuts,
