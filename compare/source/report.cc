@@ -144,6 +144,10 @@ double error_goal(const Case& c, const std::string& model, const std::string& re
     return reference == "thickwall" || (!c.is_tube() && reference == "membrane") ? 0.005 : 0.0;
   if (model != "dpd" || (reference != "membrane" && reference != "cauchy_born"))
     return 0.0;
+  // wlc_pow is judged against its own Cauchy-Born membrane; its distance from the GOH membrane is
+  // the model-form error, reported but not a goal (issue 4).
+  if (reference == "membrane" && c.dpd.matrix_model == dpd::MatrixConfig::Model::wlc_pow)
+    return 0.0;
   if (!c.is_tube())
     return quantity == "lambda_x" || quantity == "lambda_y" ? 0.02 : 0.0;
   if (c.material.layout == dpd::FibreConfig::Layout::four_fibre)
