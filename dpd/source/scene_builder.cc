@@ -80,13 +80,19 @@ int halve_end_row_circumferential_cells(WallMesh& mesh) {
 }
 
 Scene build_scene(const SceneConfig& config) {
+  const bool tube = config.geometry.kind == GeometryConfig::Kind::tube;
+  WallMesh mesh =
+      tube ? make_tube(config.geometry, config.fibres) : make_sheet(config.geometry, config.fibres);
+  if (tube)
+    halve_end_row_circumferential_cells(mesh);
+  return build_scene(config, std::move(mesh));
+}
+
+Scene build_scene(const SceneConfig& config, WallMesh wall_mesh) {
   Scene scene;
   scene.config = config;
   const bool tube = config.geometry.kind == GeometryConfig::Kind::tube;
-  scene.mesh =
-      tube ? make_tube(config.geometry, config.fibres) : make_sheet(config.geometry, config.fibres);
-  if (tube)
-    halve_end_row_circumferential_cells(scene.mesh);
+  scene.mesh = std::move(wall_mesh);
   const WallMesh& mesh = scene.mesh;
   const Eigen::Index n = mesh.X0.cols();
   Particles& p = scene.particles;

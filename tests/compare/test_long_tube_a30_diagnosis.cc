@@ -42,42 +42,13 @@ namespace {
 /// lattice unchanged): other polygons of the same circle (1 inscribed, x/sin x equal perimeter,
 /// 1/cos x circumscribed, x = pi/n).
 dpd::Scene build_scene_scaled(const dpd::SceneConfig& config, double factor) {
-  using namespace dpd;
-  Scene scene;
-  scene.config = config;
-  scene.mesh = make_tube(config.geometry, config.fibres);
-  for (Eigen::Index i = 0; i < scene.mesh.X0.cols(); ++i) {
-    scene.mesh.X0(0, i) *= factor;
-    scene.mesh.X0(1, i) *= factor;
+  dpd::WallMesh mesh = dpd::make_tube(config.geometry, config.fibres);
+  for (Eigen::Index i = 0; i < mesh.X0.cols(); ++i) {
+    mesh.X0(0, i) *= factor;
+    mesh.X0(1, i) *= factor;
   }
-  halve_end_row_circumferential_cells(scene.mesh);
-  const WallMesh& mesh = scene.mesh;
-  Particles& p = scene.particles;
-  p.resize(mesh.X0.cols());
-  p.x = mesh.X0;
-  p.kind = mesh.kind;
-  p.layer = mesh.layer;
-  p.thickness = mesh.h0;
-  scene.triangle_thickness = mesh.triangle_h0;
-  auto field = std::make_shared<ThicknessField>(mesh);
-  scene.thickness_model = [field](const Positions& x, Eigen::VectorXd& hp, Eigen::VectorXd& ht) {
-    field->compute(x, hp, ht);
-  };
-  const TermSelection s = select_terms(config);
-  if (s.neo_hookean)
-    scene.terms.push_back(std::make_unique<NeoHookeanMatrix>(mesh, config.matrix.mu0));
-  if (s.wlc_pow)
-    scene.terms.push_back(std::make_unique<WlcPowSprings>(
-        mesh, config.matrix.mu0, config.matrix.l_max_ratio, config.matrix.pow_exponent));
-  if (s.area_constraint)
-    scene.terms.push_back(std::make_unique<AreaConstraint>(mesh, s.k_a));
-  if (s.fibre_springs)
-    scene.terms.push_back(std::make_unique<FibreSprings>(mesh, fibre_laws(mesh, config.fibres)));
-  if (s.binding && !mesh.topology.bindings.empty())
-    scene.terms.push_back(std::make_unique<FibreMatrixBinding>(mesh, s.k_mf));
-  scene.terms.push_back(std::make_unique<LuminalPressure>(mesh, 0.0));
-  scene.update_state();
-  return scene;
+  dpd::halve_end_row_circumferential_cells(mesh);
+  return dpd::build_scene(config, std::move(mesh));
 }
 
 struct Homogeneous {

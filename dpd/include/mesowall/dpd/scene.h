@@ -69,5 +69,8 @@ class Scene {
 
 /// Builds the scene of a case: mesh, particles, and the terms the config enables.
 Scene build_scene(const SceneConfig& config);
+/// The same on a given mesh (e.g. a modified reference geometry of config's kind): the config's
+/// terms on it.
+Scene build_scene(const SceneConfig& config, WallMesh mesh);
 
 } // namespace mesowall::dpd
