@@ -81,6 +81,7 @@ dpd::SceneConfig Case::to_scene_config() const {
   s.matrix.l_max_ratio = dpd.l_max_ratio;
   s.matrix.pow_exponent = dpd.pow_exponent;
   s.matrix.bending_stiffness = dpd.bending_stiffness;
+  s.matrix.curvature_difference_stiffness = dpd.curvature_difference_stiffness;
 
   s.fibres.layout = material.layout;
   s.fibres.alpha_deg = material.alpha_deg;

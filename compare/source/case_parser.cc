@@ -288,6 +288,9 @@ const std::vector<EntryDef>& entry_table() {
       {"dpd", "matrix bending stiffness", "0", Q(Dim::energy, 0, inf, true),
        "stabilising hinge bending D of the matrix surface (mN*mm, not in the paper; 0: term "
        "absent; docs/dpd-engine.md)"},
+      {"dpd", "matrix curvature difference stiffness", "0", Q(Dim::energy, 0, inf, true),
+       "stabiliser D against wrinkling of the matrix surface that leaves homogeneous states "
+       "untouched (mN*mm, not in the paper; 0: term absent; docs/dpd-engine.md)"},
       {"dpd", "solver", "newton", S("newton|fire|verlet"), "quasi-static method"},
       {"dpd", "force tolerance", "1e-8", Q(Dim::none, 0, 1, false),
        "relative force residual max|f_i| / max|applied f_i|"},
@@ -606,6 +609,8 @@ Case to_case(dealii::ParameterHandler& prm, const Locations& loc, const std::str
   c.dpd.l_max_ratio = qty("dpd", "l_max ratio", Dim::none);
   c.dpd.pow_exponent = qty("dpd", "pow exponent", Dim::none);
   c.dpd.bending_stiffness = qty("dpd", "matrix bending stiffness", Dim::energy);
+  c.dpd.curvature_difference_stiffness =
+      qty("dpd", "matrix curvature difference stiffness", Dim::energy);
   {
     const std::string v = get("dpd", "k_mf");
     c.dpd.k_mf = v == "default" ? -1.0 : parse_quantity(v, Dim::stiffness);

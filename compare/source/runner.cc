@@ -415,7 +415,7 @@ std::string model_input_key(const Case& c, Model m) {
       << ' ' << d.k_a << ' ' << d.l_max_ratio << ' ' << d.pow_exponent << ' ' << d.k_mf << '|';
   }
   if (m == Model::dpd) // the particle run itself (deterministic: equal inputs, equal result)
-    k << c.dpd.bending_stiffness << ' ' << static_cast<int>(c.dpd.method) << ' ' << c.dpd.force_tolerance << ' '
+    k << c.dpd.bending_stiffness << ' ' << c.dpd.curvature_difference_stiffness << ' ' << static_cast<int>(c.dpd.method) << ' ' << c.dpd.force_tolerance << ' '
       << c.dpd.max_iterations << ' ' << c.dpd.n_threads << '|';
   return k.str();
 }

@@ -8,6 +8,7 @@
 #include <mesowall/dpd/terms/fibre_springs.h>
 #include <mesowall/dpd/terms/luminal_pressure.h>
 #include <mesowall/dpd/terms/matrix_bending.h>
+#include <mesowall/dpd/terms/matrix_curvature_difference.h>
 #include <mesowall/dpd/terms/neo_hookean_matrix.h>
 #include <mesowall/dpd/terms/wlc_pow_springs.h>
 #include <mesowall/dpd/thickness.h>
@@ -28,6 +29,7 @@ TermSelection select_terms(const SceneConfig& c) {
   s.fibre_springs = c.fibres.layout != FibreConfig::Layout::none;
   s.binding = s.fibre_springs;
   s.matrix_bending = c.matrix.bending_stiffness > 0.0;
+  s.matrix_curvature_difference = c.matrix.curvature_difference_stiffness > 0.0;
   s.k_mf = c.fibres.k_mf < 0.0 ? 1e4 * c.matrix.mu0 * c.geometry.thickness : c.fibres.k_mf;
   for (const auto& step : c.load_path) {
     if (tube && step.pressure_kPa != 0.0)
@@ -121,6 +123,9 @@ Scene build_scene(const SceneConfig& config, WallMesh wall_mesh) {
     scene.terms.push_back(std::make_unique<AreaConstraint>(mesh, s.k_a));
   if (s.matrix_bending)
     scene.terms.push_back(std::make_unique<MatrixBending>(mesh, config.matrix.bending_stiffness));
+  if (s.matrix_curvature_difference)
+    scene.terms.push_back(std::make_unique<MatrixCurvatureDifference>(
+        mesh, config.matrix.curvature_difference_stiffness));
   if (s.fibre_springs)
     scene.terms.push_back(std::make_unique<FibreSprings>(mesh, fibre_laws(mesh, config.fibres)));
   if (s.binding && !mesh.topology.bindings.empty())

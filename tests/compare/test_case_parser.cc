@@ -95,25 +95,36 @@ TEST(CaseParser, MmHgAndMicrometresConvertToKpaAndMm) {
   EXPECT_NEAR(scene.load_path.back().pressure_kPa, 19.9983, 1e-4);
 }
 
-TEST(CaseParser, MatrixBendingStiffnessIsAnEnergyDefaultingToAbsent) {
+TEST(CaseParser, MatrixStabiliserStiffnessesAreEnergiesDefaultingToAbsent) {
+  struct Entry {
+    std::string name;
+    double (*in_case)(const Case&);
+    double (*in_scene)(const Case&);
+  };
+  const std::vector<Entry> entries = {
+      {"matrix bending stiffness", [](const Case& c) { return c.dpd.bending_stiffness; },
+       [](const Case& c) { return c.to_scene_config().matrix.bending_stiffness; }},
+      {"matrix curvature difference stiffness",
+       [](const Case& c) { return c.dpd.curvature_difference_stiffness; },
+       [](const Case& c) { return c.to_scene_config().matrix.curvature_difference_stiffness; }}};
   const Case c0 = parse_case_string(kMinimalTube, "small.prm");
-  EXPECT_EQ(c0.dpd.bending_stiffness, 0.0);
-  EXPECT_EQ(c0.to_scene_config().matrix.bending_stiffness, 0.0);
-  // 1 mJ = 1000 mN mm; 1 uJ = 1 mN mm
-  for (const auto& [value, expected] : std::vector<std::pair<std::string, double>>{
-           {"2.5 mN*mm", 2.5}, {"0.003 mJ", 3.0}, {"4 uJ", 4.0}, {"7", 7.0}}) {
-    const std::string t =
-        kMinimalTube + "subsection dpd\n  set matrix bending stiffness = " + value + "\nend\n";
-    const Case c = parse_case_string(t, "small.prm");
-    EXPECT_NEAR(c.dpd.bending_stiffness, expected, 1e-12 * expected) << value;
-    EXPECT_NEAR(c.to_scene_config().matrix.bending_stiffness, expected, 1e-12 * expected);
+  for (const Entry& e : entries) {
+    EXPECT_EQ(e.in_case(c0), 0.0) << e.name;
+    EXPECT_EQ(e.in_scene(c0), 0.0) << e.name;
+    // 1 mJ = 1000 mN mm; 1 uJ = 1 mN mm
+    for (const auto& [value, expected] : std::vector<std::pair<std::string, double>>{
+             {"2.5 mN*mm", 2.5}, {"0.003 mJ", 3.0}, {"4 uJ", 4.0}, {"7", 7.0}}) {
+      const std::string t =
+          kMinimalTube + "subsection dpd\n  set " + e.name + " = " + value + "\nend\n";
+      const Case c = parse_case_string(t, "small.prm");
+      EXPECT_NEAR(e.in_case(c), expected, 1e-12 * expected) << e.name << " = " << value;
+      EXPECT_NEAR(e.in_scene(c), expected, 1e-12 * expected) << e.name << " = " << value;
+    }
+    const std::string bad = kMinimalTube + "subsection dpd\n  set " + e.name + " = -1 mN*mm\nend\n";
+    EXPECT_THROW(parse_case_string(bad, "small.prm"), CaseError) << e.name;
+    const std::string unit = kMinimalTube + "subsection dpd\n  set " + e.name + " = 1 kPa\nend\n";
+    EXPECT_THROW(parse_case_string(unit, "small.prm"), CaseError) << e.name;
   }
-  const std::string bad =
-      kMinimalTube + "subsection dpd\n  set matrix bending stiffness = -1 mN*mm\nend\n";
-  EXPECT_THROW(parse_case_string(bad, "small.prm"), CaseError);
-  const std::string unit =
-      kMinimalTube + "subsection dpd\n  set matrix bending stiffness = 1 kPa\nend\n";
-  EXPECT_THROW(parse_case_string(unit, "small.prm"), CaseError);
 }
 
 TEST(CaseParser, AngleInRadiansConvertsToDegrees) {

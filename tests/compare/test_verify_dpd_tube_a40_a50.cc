@@ -1,10 +1,13 @@
 /// @file test_verify_dpd_tube_a40_a50.cc
 /// @brief Table-1 tubes at alpha = 40 and 50 deg, neo_hookean matrix, paper resolution, with the
-/// cases' stabilising matrix bending (cases/tube_a40_neo_hookean.prm, tube_a50_neo_hookean.prm;
-/// docs/dpd-engine.md "Matrix bending"): the DPD run reaches 20 kPa at every load step, and
-/// lambda_theta is within the issue-4 goal of 1 % of the GOH membrane. The lambda_z goal
-/// (2.5 %) is not met (about 5 %: the bending term's bias) and is asserted in
-/// test_gap_verify_dpd_tube_a40_a50.cc (label gap). About 1.5 s CPU per case.
+/// cases' matrix curvature-difference stabiliser (cases/tube_a40_neo_hookean.prm,
+/// tube_a50_neo_hookean.prm; docs/dpd-engine.md "Matrix curvature difference"): the DPD run
+/// reaches 20 kPa at every load step, lambda_theta within 1 % and lambda_z within 2.5 % of the
+/// GOH membrane (the issue-4 goals at the paper's resolution). And the stabiliser is bias-free:
+/// on the alpha = 30 deg tube, which is stable without it, adding it with the same stiffness
+/// changes neither stretch by more than 0.1 % (the hinge bending term of 5 mN*mm moved lambda_z
+/// by -27 %). The wlc_pow tubes and the 4x-particle goals: test_gap_verify_dpd_tube_a40_a50.cc.
+/// About 1.5 s CPU per case.
 
 #include "verify_support.h"
 
@@ -13,9 +16,11 @@ using namespace mesowall::compare;
 using namespace mesowall::compare::verify;
 
 namespace {
-void check_runs_and_hoop(const std::string& name) {
+void check_against_membrane(const std::string& name) {
   const Case c = load_case(name);
-  ASSERT_GT(c.dpd.bending_stiffness, 0.0) << name << ": the case should enable matrix bending";
+  ASSERT_GT(c.dpd.curvature_difference_stiffness, 0.0)
+      << name << ": the case should enable the curvature-difference stabiliser";
+  ASSERT_EQ(c.dpd.bending_stiffness, 0.0) << name << ": no hinge bending (it biases lambda_z)";
   const ModelResult dpd = run_ok(c, Model::dpd), ref = run_ok(c, Model::membrane);
   // every load step converged: one row per step of the load path, the last at 20 kPa
   ASSERT_EQ(dpd.table.rows.size(), ref.table.rows.size()) << name;
@@ -24,12 +29,28 @@ void check_runs_and_hoop(const std::string& name) {
   const double e_z = max_relative(dpd.table, ref.table, "lambda_z");
   report(name, "membrane", dpd, {{"lambda_theta", e_theta}, {"lambda_z", e_z}});
   EXPECT_LE(e_theta, 0.01) << name;
+  EXPECT_LE(e_z, 0.025) << name;
 }
 } // namespace
 
-TEST(VerifyDpdTubeA40A50, Alpha40NeoHookeanRunsTo20kPaAndLambdaThetaWithin1Percent) {
-  check_runs_and_hoop("tube_a40_neo_hookean");
+TEST(VerifyDpdTubeA40A50, Alpha40NeoHookeanWithinTheGoalsOfTheGohMembrane) {
+  check_against_membrane("tube_a40_neo_hookean");
 }
-TEST(VerifyDpdTubeA40A50, Alpha50NeoHookeanRunsTo20kPaAndLambdaThetaWithin1Percent) {
-  check_runs_and_hoop("tube_a50_neo_hookean");
+TEST(VerifyDpdTubeA40A50, Alpha50NeoHookeanWithinTheGoalsOfTheGohMembrane) {
+  check_against_membrane("tube_a50_neo_hookean");
+}
+
+TEST(VerifyDpdTubeA40A50, StabiliserLeavesTheStableAlpha30TubeUnchanged) {
+  Case plain = load_case("tube_a30_neo_hookean");
+  ASSERT_EQ(plain.dpd.curvature_difference_stiffness, 0.0);
+  Case stabilised = plain;
+  stabilised.dpd.curvature_difference_stiffness =
+      load_case("tube_a40_neo_hookean").dpd.curvature_difference_stiffness;
+  const ModelResult a = run_ok(plain, Model::dpd), b = run_ok(stabilised, Model::dpd);
+  const double d_theta = max_relative(b.table, a.table, "lambda_theta");
+  const double d_z = max_relative(b.table, a.table, "lambda_z");
+  report("tube_a30_neo_hookean + stabiliser", "same tube without", b,
+         {{"lambda_theta", d_theta}, {"lambda_z", d_z}});
+  EXPECT_LE(d_theta, 1e-3);
+  EXPECT_LE(d_z, 1e-3);
 }

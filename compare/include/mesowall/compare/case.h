@@ -61,6 +61,7 @@ struct CaseDpd {
   double pow_exponent = 2.0; ///< m of eq. 2.8 (wlc_pow)
   double k_mf = -1.0;        ///< mN/mm; negative: default 1e4 mu0 H
   double bending_stiffness = 0.0; ///< mN mm; stabilising matrix hinge bending (0: absent)
+  double curvature_difference_stiffness = 0.0; ///< mN mm; matrix wrinkling stabiliser (0: absent)
   dpd::SolverConfig::Method method = dpd::SolverConfig::Method::newton;
   double force_tolerance = 1e-8;
   int max_iterations = 20000;

@@ -17,6 +17,7 @@ struct TermSelection {
   bool luminal_pressure = false; ///< tube with a non-zero pressure somewhere on the load path
   bool edge_forces = false;      ///< sheet edge loads / tube axial force on the load path
   bool matrix_bending = false;   ///< matrix.bending_stiffness > 0
+  bool matrix_curvature_difference = false; ///< matrix.curvature_difference_stiffness > 0
   double k_a = 0.0;              ///< resolved (k_a < 0: mu0)
   double k_mf = 0.0;             ///< resolved (k_mf < 0: 1e4 mu0 H)
 };

@@ -22,6 +22,9 @@ struct MatrixConfig {
   /// Stabilising hinge bending stiffness D of the matrix surface (mN mm; MatrixBending, not in
   /// the paper); 0: the term is absent.
   double bending_stiffness = 0.0;
+  /// Stiffness D of the matrix curvature-difference stabiliser (mN mm;
+  /// MatrixCurvatureDifference, not in the paper: no effect on homogeneous states); 0: absent.
+  double curvature_difference_stiffness = 0.0;
 };
 
 /// One collagen family's HGO parameters (eq. 2.11).
