@@ -86,6 +86,7 @@ dpd::SceneConfig Case::to_scene_config() const {
   s.fibres.layout = material.layout;
   s.fibres.alpha_deg = material.alpha_deg;
   s.fibres.l0 = dpd.fibre_l0;
+  s.fibres.end_rows = dpd.fibre_end_rows;
   s.fibres.diagonal = material.diagonal;
   s.fibres.circumferential = material.circumferential;
   s.fibres.axial = material.axial;

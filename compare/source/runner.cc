@@ -411,7 +411,7 @@ std::string model_input_key(const Case& c, Model m) {
   }
   if (m == Model::cauchy_born || m == Model::dpd) { // the lattice of the DPD side
     const auto& d = c.dpd;
-    k << static_cast<int>(d.matrix_model) << ' ' << d.l0 << ' ' << d.fibre_l0 << ' ' << d.refinement
+    k << static_cast<int>(d.matrix_model) << ' ' << d.l0 << ' ' << d.fibre_l0 << ' ' << static_cast<int>(d.fibre_end_rows) << ' ' << d.refinement
       << ' ' << d.k_a << ' ' << d.l_max_ratio << ' ' << d.pow_exponent << ' ' << d.k_mf << '|';
   }
   if (m == Model::dpd) // the particle run itself (deterministic: equal inputs, equal result)

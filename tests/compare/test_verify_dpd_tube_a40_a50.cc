@@ -1,13 +1,14 @@
 /// @file test_verify_dpd_tube_a40_a50.cc
-/// @brief Table-1 tubes at alpha = 40 and 50 deg, neo_hookean matrix, paper resolution, with the
-/// cases' matrix curvature-difference stabiliser (cases/tube_a40_neo_hookean.prm,
-/// tube_a50_neo_hookean.prm; docs/dpd-engine.md "Matrix curvature difference"): the DPD run
-/// reaches 20 kPa at every load step, lambda_theta within 1 % and lambda_z within 2.5 % of the
-/// GOH membrane (the issue-4 goals at the paper's resolution). And the stabiliser is bias-free:
+/// @brief Table-1 tubes at alpha = 40 and 50 deg, paper resolution, with the cases' matrix
+/// curvature-difference stabiliser and fibre rows at their lattice positions
+/// (cases/tube_a40_*.prm, tube_a50_*.prm; docs/dpd-engine.md "Matrix curvature difference"):
+/// the DPD run reaches 20 kPa at every load step, lambda_theta within 1 % and lambda_z within
+/// 2.5 % of the GOH membrane (neo_hookean, both angles) or of its Cauchy-Born membrane (wlc_pow,
+/// alpha = 50 deg): the issue-4 goals at the paper's resolution. And the stabiliser is bias-free:
 /// on the alpha = 30 deg tube, which is stable without it, adding it with the same stiffness
 /// changes neither stretch by more than 0.1 % (the hinge bending term of 5 mN*mm moved lambda_z
-/// by -27 %). The wlc_pow tubes and the 4x-particle goals: test_gap_verify_dpd_tube_a40_a50.cc.
-/// About 1.5 s CPU per case.
+/// by -27 %). wlc_pow at alpha = 40 deg (not met): test_gap_verify_dpd_tube_a40_a50.cc; 4x the
+/// particles: test_long_verify_dpd.cc. About 2 s CPU per case.
 
 #include "verify_support.h"
 
@@ -16,28 +17,36 @@ using namespace mesowall::compare;
 using namespace mesowall::compare::verify;
 
 namespace {
-void check_against_membrane(const std::string& name) {
+void check_against_reference(const std::string& name) {
   const Case c = load_case(name);
+  const Model reference = c.dpd.matrix_model == dpd::MatrixConfig::Model::neo_hookean
+                              ? Model::membrane
+                              : Model::cauchy_born;
   ASSERT_GT(c.dpd.curvature_difference_stiffness, 0.0)
       << name << ": the case should enable the curvature-difference stabiliser";
+  EXPECT_EQ(c.dpd.fibre_end_rows, dpd::FibreConfig::EndRows::lattice) << name;
   ASSERT_EQ(c.dpd.bending_stiffness, 0.0) << name << ": no hinge bending (it biases lambda_z)";
-  const ModelResult dpd = run_ok(c, Model::dpd), ref = run_ok(c, Model::membrane);
+  const ModelResult dpd = run_ok(c, Model::dpd), ref = run_ok(c, reference);
   // every load step converged: one row per step of the load path, the last at 20 kPa
   ASSERT_EQ(dpd.table.rows.size(), ref.table.rows.size()) << name;
   EXPECT_NEAR(column(dpd.table, "P_kPa").back(), 20.0, 1e-12) << name;
   const double e_theta = max_relative(dpd.table, ref.table, "lambda_theta");
   const double e_z = max_relative(dpd.table, ref.table, "lambda_z");
-  report(name, "membrane", dpd, {{"lambda_theta", e_theta}, {"lambda_z", e_z}});
+  report(name, to_string(reference), dpd, {{"lambda_theta", e_theta}, {"lambda_z", e_z}});
   EXPECT_LE(e_theta, 0.01) << name;
   EXPECT_LE(e_z, 0.025) << name;
 }
 } // namespace
 
 TEST(VerifyDpdTubeA40A50, Alpha40NeoHookeanWithinTheGoalsOfTheGohMembrane) {
-  check_against_membrane("tube_a40_neo_hookean");
+  check_against_reference("tube_a40_neo_hookean");
 }
 TEST(VerifyDpdTubeA40A50, Alpha50NeoHookeanWithinTheGoalsOfTheGohMembrane) {
-  check_against_membrane("tube_a50_neo_hookean");
+  check_against_reference("tube_a50_neo_hookean");
+}
+
+TEST(VerifyDpdTubeA40A50, Alpha50WlcPowWithinTheGoalsOfItsCauchyBornMembrane) {
+  check_against_reference("tube_a50_wlc_pow");
 }
 
 TEST(VerifyDpdTubeA40A50, StabiliserLeavesTheStableAlpha30TubeUnchanged) {

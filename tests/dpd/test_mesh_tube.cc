@@ -328,3 +328,48 @@ TEST(MeshTube, RejectsInvalidInput) {
   EXPECT_EQ(m.n_fibre_particles(), 0);
   EXPECT_TRUE(m.topology.fibre_families.empty());
 }
+
+// EndRows::lattice: every fibre row at its lattice position (no end-row bond turned), as many
+// whole row spacings of the level as fit inside the tube, centred; the same lattice as the
+// default except at the ends, and the end groups hold matrix particles only.
+TEST(MeshTube, LatticeEndRowsKeepEveryBondExactInsideTheTube) {
+  const GeometryConfig g0 = table1_tube();
+  for (int level : {0, 1}) {
+    GeometryConfig g = g0;
+    g.refinement = level;
+    for (double alpha : {50.0, 40.0}) {
+      FibreConfig f = fibres(alpha, alpha == 40.0 ? 1.440 : 1.485);
+      f.end_rows = FibreConfig::EndRows::lattice;
+      const FlatWall w = make_tube_flat(g, f);
+      const TubeLattice t = tube_lattice(g);
+      const TubeFibres tf = tube_fibres(g, f);
+      const double a = alpha * pi / 180.0, spacing = tf.side * std::cos(a);
+      // whole spacings inside, and one more would not fit
+      EXPECT_LE((tf.n_rows - 1) * spacing, t.length * (1 + 1e-12));
+      EXPECT_GT(tf.n_rows * spacing, t.length);
+      EXPECT_NEAR(tf.offset, 0.5 * (t.length - (tf.n_rows - 1) * spacing), 1e-12);
+      const int n_m = w.mesh.n_matrix_particles();
+      for (int k = 0; k < w.mesh.n_fibre_particles(); ++k) {
+        const double z = w.mesh.X0(2, n_m + k);
+        EXPECT_GE(z, 0.0);
+        EXPECT_LE(z, t.length);
+        const double row = (w.fibre_uv[static_cast<std::size_t>(k)].y() - tf.offset) / spacing;
+        EXPECT_NEAR(row, std::round(row), 1e-9) << "fibre particle " << k << " off its row";
+      }
+      EXPECT_EQ(w.n_clamped, 0);
+      for (const auto& family : w.mesh.topology.fibre_families)
+        for (const auto& b : family.bonds) { // flat bond = the diamond side
+          const Eigen::Vector2d d = w.fibre_uv[static_cast<std::size_t>(b[1] - n_m)] -
+                                    w.fibre_uv[static_cast<std::size_t>(b[0] - n_m)];
+          EXPECT_NEAR(std::abs(d.y()), spacing, 1e-9);
+        }
+      for (const char* end : {"z_min", "z_max"})
+        for (int p : w.mesh.topology.groups.at(end))
+          EXPECT_LT(p, n_m) << end << " holds a fibre particle";
+      if (level == 0)
+        std::printf("table 1, alpha %2.0f, lattice end rows: %d fibre particles, %d rows, end "
+                    "strips %.4f mm\n",
+                    alpha, w.mesh.n_fibre_particles(), tf.n_rows, tf.offset);
+    }
+  }
+}

@@ -54,12 +54,16 @@ TubeFibres tube_fibres(const GeometryConfig& g, const FibreConfig& fc) {
   int n0 = 0;
   const double side0 = tube_fibre_side(g.radius, alpha, requested, &n0);
   const double sp0 = side0 * std::cos(alpha);
-  const int n_sp0 = std::max(1, static_cast<int>(std::lround(t.length / sp0)));
   const int f = 1 << g.refinement;
+  // on_end_planes: the level-0 count of whole row spacings (rounded), refined; lattice: as many
+  // whole spacings of this level as fit inside the tube (1e-9: exact fits count)
+  const int n_sp = fc.end_rows == FibreConfig::EndRows::on_end_planes
+                       ? std::max(1, static_cast<int>(std::lround(t.length / sp0))) * f
+                       : std::max(1, static_cast<int>(std::floor(t.length / (sp0 / f) * (1.0 + 1e-9))));
   out.n_around = n0 * f;
-  out.n_rows = n_sp0 * f + 1;
+  out.n_rows = n_sp + 1;
   out.side = side0 / f;
-  out.offset = 0.5 * (t.length - n_sp0 * sp0);
+  out.offset = 0.5 * (t.length - n_sp * sp0 / f);
   return out;
 }
 
@@ -115,7 +119,8 @@ FlatWall make_tube_flat(const GeometryConfig& g, const FibreConfig& fc) {
     keep.assign(lat.uv.size(), true);
     fuv = lat.uv;
     // End rows onto the end planes: the fibre lattice spans the tube exactly.
-    for (std::size_t k = 0; k < fuv.size(); ++k) {
+    for (std::size_t k = 0; k < fuv.size() && fc.end_rows == FibreConfig::EndRows::on_end_planes;
+         ++k) {
       if (lat.row[k] == 0)
         fuv[k].y() = 0.0;
       else if (lat.row[k] == tf.n_rows - 1)

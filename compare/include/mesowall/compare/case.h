@@ -55,6 +55,8 @@ struct CaseDpd {
   dpd::MatrixConfig::Model matrix_model = dpd::MatrixConfig::Model::neo_hookean;
   double l0 = 1.485;         ///< requested matrix edge length (mm)
   double fibre_l0 = 0.0;     ///< requested fibre diamond side (mm); <= 0: from the matrix l0
+  /// tube: fibre end rows on the end planes (default) or at their lattice positions
+  dpd::FibreConfig::EndRows fibre_end_rows = dpd::FibreConfig::EndRows::on_end_planes;
   int refinement = 0;        ///< each level halves l0
   double k_a = -1.0;         ///< kPa; negative: default k_a = mu0 (SPEC §3)
   double l_max_ratio = 5.0;  ///< l_max / l0 (wlc_pow)

@@ -43,6 +43,13 @@ struct FibreConfig {
   FibreLaw circumferential; ///< four-fibre only (x direction on a sheet)
   FibreLaw axial;           ///< four-fibre only (y direction on a sheet)
   double k_mf = -1.0;       ///< binding stiffness (mN/mm); negative: default 1e4 mu0 H
+  /// Tube only: where the first and last fibre rows go when whole diamond rows do not fit the
+  /// tube length. on_end_planes: moved axially onto the end planes (the end groups hold fibre
+  /// particles, needed for a prescribed stretch or axial force; the end-row bonds change angle);
+  /// lattice: every row at its lattice position, as many whole row spacings as fit inside the
+  /// tube, centred (all bonds exact; the end strips of the matrix carry no fibre).
+  enum class EndRows { on_end_planes, lattice };
+  EndRows end_rows = EndRows::on_end_planes;
 };
 
 /// Geometry of the reference (stress-free) wall.
