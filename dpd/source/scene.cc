@@ -3,10 +3,14 @@
 namespace mesowall::dpd {
 
 void Scene::update_state() {
-  if (thickness_model)
+  if (thickness_model) {
     thickness_model(particles.x, particles.thickness, triangle_thickness);
-  for (auto& term : terms)
-    term->update_coefficients(particles);
+    for (auto& term : terms)
+      term->update_coefficients_with(particles, triangle_thickness);
+  } else {
+    for (auto& term : terms)
+      term->update_coefficients(particles);
+  }
 }
 
 double Scene::compute_forces() {

@@ -2,8 +2,12 @@
 #include <mesowall/dpd/observables/observables.h>
 #include <mesowall/dpd/run.h>
 #include <mesowall/dpd/scene_builder.h>
+#include <mesowall/dpd/terms/area_constraint.h>
+#include <mesowall/dpd/terms/luminal_pressure.h>
 
 #include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
 
 #include <cmath>
 
@@ -102,6 +106,58 @@ TEST(SceneBuild, ComputeForcesIsSumOfTermsAndEnergyMatches) {
   EXPECT_LE((sum - s.particles.f).cwiseAbs().maxCoeff(), 1e-12 * sum.cwiseAbs().maxCoeff());
   EXPECT_NEAR(e, es, 1e-12 * std::abs(es));
   EXPECT_NEAR(s.energy(s.particles.x), es, 1e-12 * std::abs(es));
+}
+
+// Scene::update_state computes the triangle areas once (thickness pass) and hands h_t to the area
+// constraint and the luminal pressure (ForceTerm::update_coefficients_with): the frozen
+// coefficients are h_t0 A_t0 / A_t (closed form from the positions) and bitwise those of each
+// term's own area pass (update_coefficients), so the forces are bitwise the same.
+TEST(SceneBuild, FusedRefreshGivesTheTermsOwnTriangleThicknessBitwise) {
+  SceneConfig c = table1_tube();
+  c.matrix.model = MatrixConfig::Model::wlc_pow;
+  Scene s = build_scene(c);
+  Scene own = build_scene(c);
+  Eigen::Matrix3Xd d = Eigen::Matrix3Xd::Random(3, s.particles.size()) * 0.05;
+  s.particles.x.topRows(2) *= 1.3;
+  s.particles.x += d;
+  own.particles.x = s.particles.x;
+  s.update_state();
+  own.update_state(); // fills own.particles.thickness; the terms are refreshed again below
+  for (auto& t : own.terms)
+    t->update_coefficients(own.particles);
+  const auto* area = dynamic_cast<const AreaConstraint*>(s.find_term("area_constraint"));
+  const auto* area_own = dynamic_cast<const AreaConstraint*>(own.find_term("area_constraint"));
+  const auto* pres = dynamic_cast<const LuminalPressure*>(s.find_term("luminal_pressure"));
+  const auto* pres_own = dynamic_cast<const LuminalPressure*>(own.find_term("luminal_pressure"));
+  ASSERT_TRUE(area && area_own && pres && pres_own);
+  const auto& tris = s.mesh.topology.triangles;
+  const Positions& x = s.particles.x;
+  const Positions& X = s.mesh.X0;
+  double worst = 0.0;
+  for (std::size_t t = 0; t < tris.size(); ++t) {
+    const auto& v = tris[t];
+    const double a0 = 0.5 * (X.col(v[1]) - X.col(v[0])).cross(X.col(v[2]) - X.col(v[0])).norm();
+    const double a = 0.5 * (x.col(v[1]) - x.col(v[0])).cross(x.col(v[2]) - x.col(v[0])).norm();
+    const double h = s.mesh.triangle_h0[static_cast<Eigen::Index>(t)] * a0 / a;
+    worst = std::max(worst, std::abs(area->thickness(t) - h) / h);
+    EXPECT_EQ(area->thickness(t), area_own->thickness(t)) << "triangle " << t;
+    EXPECT_EQ(pres->ratio(t), pres_own->ratio(t)) << "triangle " << t;
+  }
+  EXPECT_LE(worst, 1e-14);
+  s.particles.f.setZero();
+  own.particles.f.setZero();
+  for (auto* sc : {&s, &own})
+    for (const auto& t : sc->terms)
+      t->add_forces(sc->particles.x, sc->particles.f);
+  EXPECT_EQ((s.particles.f - own.particles.f).cwiseAbs().maxCoeff(), 0.0);
+  // a triangle thickness vector of another mesh is refused with the term's name
+  auto* area_mut = dynamic_cast<AreaConstraint*>(s.find_term("area_constraint"));
+  try {
+    area_mut->update_coefficients_with(s.particles, Eigen::VectorXd::Ones(3));
+    FAIL() << "expected a size error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("AreaConstraint"), std::string::npos) << e.what();
+  }
 }
 
 TEST(SceneRun, Table1TubeSweepConvergesAtEveryStep) {

@@ -56,6 +56,22 @@ void AreaConstraint::update_coefficients(const Particles& particles) {
   }
 }
 
+void AreaConstraint::update_coefficients_with(const Particles& particles,
+                                              const Eigen::VectorXd& triangle_thickness) {
+  const std::size_t n_t = tri_.size();
+  if (static_cast<std::size_t>(triangle_thickness.size()) != n_t)
+    throw std::runtime_error("AreaConstraint::update_coefficients_with: " +
+                             std::to_string(triangle_thickness.size()) +
+                             " triangle thicknesses for " + std::to_string(n_t) +
+                             " triangles (the term must be built on the scene's mesh)");
+  const double* ht = triangle_thickness.data();
+  for (std::size_t t = 0; t < n_t; ++t) {
+    // ht = h0A0 / A exactly as in update_coefficients(); A = 0 (or NaN) gives a non-finite ht
+    h_[t] = std::isfinite(ht[t]) ? ht[t] : h0_[t];
+    c_[t] = k_a_ * h_[t] / a0_[t];
+  }
+}
+
 double AreaConstraint::energy(const Positions& x) const {
   double e = 0.0;
   for (std::size_t t = 0; t < tri_.size(); ++t) {

@@ -55,6 +55,27 @@ void LuminalPressure::update_coefficients(const Particles& particles) {
   freeze(particles.x);
 }
 
+void LuminalPressure::update_coefficients_with(const Particles& particles,
+                                               const Eigen::VectorXd& triangle_thickness) {
+  const std::size_t n_t = tri_.size();
+  if (static_cast<std::size_t>(triangle_thickness.size()) != n_t)
+    throw std::runtime_error("LuminalPressure::update_coefficients_with: " +
+                             std::to_string(triangle_thickness.size()) +
+                             " triangle thicknesses for " + std::to_string(n_t) +
+                             " triangles (the term must be built on the scene's mesh)");
+  // as freeze(): h_t = h0A0 / A_t is the thickness pass's value to the bit (2 h0A0 / |n| there)
+  const double* x = particles.x.data();
+  const double* ht = triangle_thickness.data();
+  for (std::size_t t = 0; t < n_t; ++t) {
+    const int i0 = 3 * tri_[t][0], i1 = 3 * tri_[t][1], i2 = 3 * tri_[t][2];
+    const double cx = (x[i0] + x[i1] + x[i2]) * (1.0 / 3.0);
+    const double cy = (x[i0 + 1] + x[i1 + 1] + x[i2 + 1]) * (1.0 / 3.0);
+    const double r = std::sqrt(cx * cx + cy * cy);
+    const double h = std::isfinite(ht[t]) ? ht[t] : 0.0;
+    ratio_[t] = r > 0.0 ? (r - 0.5 * h) / r : 1.0;
+  }
+}
+
 double LuminalPressure::energy(const Positions& x) const {
   double e = 0.0;
   for (std::size_t t = 0; t < tri_.size(); ++t) {

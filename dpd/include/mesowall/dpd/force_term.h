@@ -30,6 +30,16 @@ class ForceTerm {
   /// so energy() and add_forces() are exactly consistent between calls.
   virtual void update_coefficients(const Particles& particles) {}
 
+  /// The same refresh given the current thickness h_t = h_t0 A_t0 / A_t of every triangle of the
+  /// scene's mesh (mesh.topology.triangles order), as the scene's thickness pass computed it
+  /// (Scene::update_state): a term on those triangles takes h_t from it instead of recomputing
+  /// every triangle's area (one area pass per refresh instead of one per term; same values to the
+  /// bit). Default: update_coefficients(particles).
+  virtual void update_coefficients_with(const Particles& particles,
+                                        const Eigen::VectorXd& triangle_thickness) {
+    update_coefficients(particles);
+  }
+
   /// Energy of the term at positions x (mJ = mN mm). For a follower load, the work potential
   /// where one exists (documented per term).
   virtual double energy(const Positions& x) const = 0;

@@ -42,7 +42,8 @@ class Scene {
   SceneConfig config;
 
   /// Recomputes the thickness field (eqs. 2.4-2.5) from the current positions and refreshes every
-  /// term's frozen coefficients.
+  /// term's frozen coefficients (with thickness_model set: ForceTerm::update_coefficients_with the
+  /// triangle thickness of this pass, so the triangle areas are computed once per refresh).
   void update_state();
 
   /// particles.f = sum of the terms' forces at particles.x; returns the total energy.

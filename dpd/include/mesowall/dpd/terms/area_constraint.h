@@ -22,6 +22,10 @@ class AreaConstraint : public ForceTerm {
   std::string name() const override { return "area_constraint"; }
   /// h_t = h_t0 A_0t / A_t at particles.x.
   void update_coefficients(const Particles& particles) override;
+  /// h_t from the scene's thickness pass (same value as update_coefficients() computes; a
+  /// triangle with a non-finite h_t, i.e. zero or non-finite area, keeps h_t0 there too).
+  void update_coefficients_with(const Particles& particles,
+                                const Eigen::VectorXd& triangle_thickness) override;
   double energy(const Positions& x) const override;
   void add_forces(const Positions& x, Positions& f) const override;
   double stiffness_bound(const Positions& x) const override;

@@ -30,6 +30,9 @@ class LuminalPressure : public ForceTerm {
   std::string name() const override { return "luminal_pressure"; }
   /// Freezes r_t and h_t from particles.x.
   void update_coefficients(const Particles& particles) override;
+  /// The same with h_t from the scene's thickness pass (only the centroid radii are computed).
+  void update_coefficients_with(const Particles& particles,
+                                const Eigen::VectorXd& triangle_thickness) override;
   double energy(const Positions& x) const override;
   void add_forces(const Positions& x, Positions& f) const override;
   double stiffness_bound(const Positions& x) const override;
