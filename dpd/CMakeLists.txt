@@ -3,4 +3,9 @@ file(GLOB_RECURSE MESOWALL_DPD_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_
 add_library(mesowall_dpd STATIC ${MESOWALL_DPD_SOURCES})
 target_include_directories(mesowall_dpd PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(mesowall_dpd PUBLIC mesowall_common Eigen3::Eigen Threads::Threads)
-target_compile_options(mesowall_dpd PRIVATE ${MESOWALL_WARNINGS})
+# Floating-point semantics of the force loops (docs/dpd-engine.md "Speed"): -fno-math-errno (std::sqrt
+# sets no errno) and -fno-trapping-math (no code here reads FP exception flags; clang's default)
+# let the compiler vectorize the square roots, divisions and selects of the per-bond loops (SSE2,
+# the x86-64 baseline; no -march). Neither changes a value: IEEE operations are correctly rounded
+# either way, and neither allows reassociation or contraction.
+target_compile_options(mesowall_dpd PRIVATE ${MESOWALL_WARNINGS} -fno-math-errno -fno-trapping-math)

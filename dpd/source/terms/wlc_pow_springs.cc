@@ -167,41 +167,68 @@ double WlcPowSprings::energy(const Positions& x) const {
 
 namespace {
 
-/// The add_forces loop for POW exponent M (2 or 1; 0: any m through std::pow). Raw arrays; one
-/// square root and one division per spring on the WLC branch (1/l and 1/(1-x) from 1/(l(1-x))).
+/// The add_forces loop for POW exponent M (2 or 1; 0: any m through std::pow), in blocks of
+/// `block` springs: (1) gather the bond vectors, (2) the force magnitude of every spring of the
+/// block on contiguous arrays, branch free (the guard is a select), so that the compiler
+/// vectorizes its square root and division (-fno-math-errno, dpd/CMakeLists.txt), (3) scatter.
+/// One square root and one division per spring: 1/l and 1/(1-x) from q = 1/(l (1-x_c)),
+/// x_c = min(x, x_g) (beyond the guard 1/l = (1-x_g) q, within round-off of 1/l).
 template <int M>
 void wlc_pow_forces(std::size_t n_s, const std::array<int, 2>* sp, const double* inv_lmax,
                     const double* a, const double* kp, double m, const double* x, double* f) {
   constexpr double xg = WlcPowSprings::guard_x();
-  const double wg = w_of(xg), dwg = dw_of(xg);
-  for (std::size_t s = 0; s < n_s; ++s) {
-    const int i = 3 * sp[s][0], j = 3 * sp[s][1];
-    const double dx = x[i] - x[j], dy = x[i + 1] - x[j + 1], dz = x[i + 2] - x[j + 2];
-    const double l = std::sqrt(dx * dx + dy * dy + dz * dz);
-    const double xr = l * inv_lmax[s];
-    double il, d1;
-    if (xr <= xg) {
-      const double q = 1.0 / (l * (1.0 - xr)); // 1/(l (1-x))
-      il = (1.0 - xr) * q;
-      const double om = l * q; // 1/(1-x)
-      d1 = a[s] * (0.25 * om * om - 0.25 + xr);
-    } else {
-      il = 1.0 / l;
-      d1 = a[s] * (wg + dwg * (xr - xg));
+  constexpr std::size_t block = 256;
+  const double dwg = dw_of(xg);
+  alignas(64) double bx[block], by[block], bz[block], bc[block];
+  for (std::size_t s0 = 0; s0 < n_s; s0 += block) {
+    const std::size_t nb = std::min(block, n_s - s0);
+    const std::array<int, 2>* spb = sp + s0;
+    for (std::size_t k = 0; k < nb; ++k) {
+      const int i = 3 * spb[k][0], j = 3 * spb[k][1];
+      bx[k] = x[i] - x[j];
+      by[k] = x[i + 1] - x[j + 1];
+      bz[k] = x[i + 2] - x[j + 2];
     }
-    if constexpr (M == 2)
-      d1 -= kp[s] * il * il;
-    else if constexpr (M == 1)
-      d1 -= kp[s] * il;
-    else
-      d1 -= kp[s] * std::pow(l, -m);
-    const double c = -d1 * il;
-    f[i] += c * dx;
-    f[i + 1] += c * dy;
-    f[i + 2] += c * dz;
-    f[j] -= c * dx;
-    f[j + 1] -= c * dy;
-    f[j + 2] -= c * dz;
+    const double *ilm = inv_lmax + s0, *ab = a + s0, *kpb = kp + s0;
+    for (std::size_t k = 0; k < nb; ++k) {
+      const double l = std::sqrt(bx[k] * bx[k] + by[k] * by[k] + bz[k] * bz[k]);
+      const double xr = l * ilm[k];
+      const double xc = std::min(xr, xg);
+      const double q = 1.0 / (l * (1.0 - xc)); // 1/(l (1-x_c))
+      const double il = (1.0 - xc) * q;        // 1/l
+      const double om = l * q;                 // 1/(1-x_c)
+      // w(x_c) + w'(x_g) (x - x_c): w(x) up to x_g (the second part is exactly 0), its linear
+      // continuation beyond; no select to if-convert
+      double d1 = ab[k] * ((0.25 * om * om - 0.25 + xc) + dwg * (xr - xc));
+      if constexpr (M == 2)
+        d1 -= kpb[k] * il * il;
+      else if constexpr (M == 1)
+        d1 -= kpb[k] * il;
+      else
+        d1 -= kpb[k] * std::pow(l, -m);
+      bc[k] = -d1 * il;
+    }
+    // The springs are sorted by their first particle: its force is summed in registers over the
+    // run of springs that share it and stored once (no store-to-load chain through f[i]).
+    std::size_t k = 0;
+    while (k < nb) {
+      const int p = spb[k][0], i = 3 * p;
+      double fx = 0.0, fy = 0.0, fz = 0.0;
+      for (; k < nb && spb[k][0] == p; ++k) {
+        const int j = 3 * spb[k][1];
+        const double c = bc[k];
+        const double gx = c * bx[k], gy = c * by[k], gz = c * bz[k];
+        fx += gx;
+        fy += gy;
+        fz += gz;
+        f[j] -= gx;
+        f[j + 1] -= gy;
+        f[j + 2] -= gz;
+      }
+      f[i] += fx;
+      f[i + 1] += fy;
+      f[i + 2] += fz;
+    }
   }
 }
 
