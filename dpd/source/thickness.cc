@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -78,6 +79,8 @@ ThicknessField::ThicknessField(const WallMesh& mesh) {
     for (int k = 0; k < 3; ++k)
       fibre_vertex_.push_back(tri_[3 * b.triangle + k]);
     bound[static_cast<std::size_t>(b.particle)] = true;
+    if (count[static_cast<std::size_t>(b.particle)] > 0)
+      fibre_block_ = 1; // a bound particle is a triangle vertex: keep the sequential order
   }
   for (Eigen::Index p = 0; p < n_particles_; ++p)
     if (count[static_cast<std::size_t>(p)] == 0 && !bound[static_cast<std::size_t>(p)])
@@ -99,11 +102,24 @@ inline double raw_area(const double* X, int a, int b, int c) {
   return 0.5 * std::sqrt(nx * nx + ny * ny + nz * nz);
 }
 
-inline double raw_distance(const double* X, int a, int b) {
+// |(b - a) x (c - a)|^2 of triangle (a, b, c) (4 A^2), as in raw_area().
+inline double raw_normal_sq(const double* X, int a, int b, int c) {
+  const double* pa = X + 3 * a;
+  const double* pb = X + 3 * b;
+  const double* pc = X + 3 * c;
+  const double e1x = pb[0] - pa[0], e1y = pb[1] - pa[1], e1z = pb[2] - pa[2];
+  const double e2x = pc[0] - pa[0], e2y = pc[1] - pa[1], e2z = pc[2] - pa[2];
+  const double nx = e1y * e2z - e1z * e2y;
+  const double ny = e1z * e2x - e1x * e2z;
+  const double nz = e1x * e2y - e1y * e2x;
+  return nx * nx + ny * ny + nz * nz;
+}
+
+inline double raw_distance_sq(const double* X, int a, int b) {
   const double* pa = X + 3 * a;
   const double* pb = X + 3 * b;
   const double dx = pb[0] - pa[0], dy = pb[1] - pa[1], dz = pb[2] - pa[2];
-  return std::sqrt(dx * dx + dy * dy + dz * dz);
+  return dx * dx + dy * dy + dz * dz;
 }
 
 } // namespace
@@ -131,8 +147,12 @@ void ThicknessField::compute(const Positions& x, Eigen::VectorXd& hp, Eigen::Vec
   const int* t = tri_.data();
   const double* h0A0 = h0A0_.data();
   double* htp = ht.data();
+  // |n|^2 of every triangle first, then h_t = h_t0 A_t0 / (|n|/2) on contiguous arrays (the
+  // square roots and divisions vectorize; the same values as raw_area()).
   for (Eigen::Index k = 0; k < n_t; ++k, t += 3)
-    htp[k] = h0A0[k] / raw_area(X, t[0], t[1], t[2]);
+    htp[k] = raw_normal_sq(X, t[0], t[1], t[2]);
+  for (Eigen::Index k = 0; k < n_t; ++k)
+    htp[k] = h0A0[k] / (0.5 * std::sqrt(htp[k]));
   // Matrix particles (those in a triangle): mean over incident triangles.
   double* hpp = hp.data();
   const std::size_t n_m = mean_particle_.size();
@@ -144,18 +164,32 @@ void ThicknessField::compute(const Positions& x, Eigen::VectorXd& hp, Eigen::Vec
     hpp[mean_particle_[q]] = sum * inv_count_[q];
   }
   // Fibre particles: eqs. 2.4-2.5 (the bound triangle's vertex thicknesses are final above).
+  // In blocks: squared distances and vertex thicknesses gathered, then the weights on contiguous
+  // arrays (square roots, division and the D = 0 select vectorize), then stored.
+  constexpr std::size_t block = max_fibre_block;
+  alignas(64) double q0[block], q1[block], q2[block], g0[block], g1[block], g2[block], hf[block];
   const std::size_t n_b = fibre_particle_.size();
-  const int* v = fibre_vertex_.data();
-  for (std::size_t k = 0; k < n_b; ++k, v += 3) {
-    const int f = fibre_particle_[k];
-    const double d0 = raw_distance(X, f, v[0]);
-    const double d1 = raw_distance(X, f, v[1]);
-    const double d2 = raw_distance(X, f, v[2]);
-    const double D = d0 + d1 + d2;
-    if (D > 0.0)
-      hpp[f] = ((D - d0) * hpp[v[0]] + (D - d1) * hpp[v[1]] + (D - d2) * hpp[v[2]]) * (0.5 / D);
-    else
-      hpp[f] = (hpp[v[0]] + hpp[v[1]] + hpp[v[2]]) * (1.0 / 3.0);
+  for (std::size_t k0 = 0; k0 < n_b; k0 += fibre_block_) {
+    const std::size_t nb = std::min(fibre_block_, n_b - k0);
+    const int* fb = fibre_particle_.data() + k0;
+    const int* v = fibre_vertex_.data() + 3 * k0;
+    for (std::size_t k = 0; k < nb; ++k, v += 3) {
+      q0[k] = raw_distance_sq(X, fb[k], v[0]);
+      q1[k] = raw_distance_sq(X, fb[k], v[1]);
+      q2[k] = raw_distance_sq(X, fb[k], v[2]);
+      g0[k] = hpp[v[0]];
+      g1[k] = hpp[v[1]];
+      g2[k] = hpp[v[2]];
+    }
+    for (std::size_t k = 0; k < nb; ++k) {
+      const double d0 = std::sqrt(q0[k]), d1 = std::sqrt(q1[k]), d2 = std::sqrt(q2[k]);
+      const double D = d0 + d1 + d2;
+      const double w = ((D - d0) * g0[k] + (D - d1) * g1[k] + (D - d2) * g2[k]) * (0.5 / D);
+      const double mean = (g0[k] + g1[k] + g2[k]) * (1.0 / 3.0);
+      hf[k] = D > 0.0 ? w : mean;
+    }
+    for (std::size_t k = 0; k < nb; ++k)
+      hpp[fb[k]] = hf[k];
   }
   for (int p : isolated_)
     hpp[p] = h0_particle_[p];

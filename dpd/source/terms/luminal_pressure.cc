@@ -64,15 +64,21 @@ void LuminalPressure::update_coefficients_with(const Particles& particles,
                              " triangle thicknesses for " + std::to_string(n_t) +
                              " triangles (the term must be built on the scene's mesh)");
   // as freeze(): h_t = h0A0 / A_t is the thickness pass's value to the bit (2 h0A0 / |n| there)
+  // squared centroid radii first, then the factors on contiguous arrays (vectorized)
   const double* x = particles.x.data();
   const double* ht = triangle_thickness.data();
+  double* ratio = ratio_.data();
   for (std::size_t t = 0; t < n_t; ++t) {
     const int i0 = 3 * tri_[t][0], i1 = 3 * tri_[t][1], i2 = 3 * tri_[t][2];
     const double cx = (x[i0] + x[i1] + x[i2]) * (1.0 / 3.0);
     const double cy = (x[i0 + 1] + x[i1 + 1] + x[i2 + 1]) * (1.0 / 3.0);
-    const double r = std::sqrt(cx * cx + cy * cy);
+    ratio[t] = cx * cx + cy * cy;
+  }
+  for (std::size_t t = 0; t < n_t; ++t) {
+    const double r = std::sqrt(ratio[t]);
     const double h = std::isfinite(ht[t]) ? ht[t] : 0.0;
-    ratio_[t] = r > 0.0 ? (r - 0.5 * h) / r : 1.0;
+    const double q = (r - 0.5 * h) / r;
+    ratio[t] = r > 0.0 ? q : 1.0;
   }
 }
 

@@ -51,6 +51,10 @@ class ThicknessField {
   std::vector<int> fibre_particle_; ///< per binding
   std::vector<int> fibre_vertex_;   ///< 3 per binding
   std::vector<int> isolated_;       ///< particles neither in a triangle nor bound
+  static constexpr std::size_t max_fibre_block = 128;
+  /// Fibre particles evaluated per block (1 if a bound particle is also a triangle vertex, whose
+  /// eq. 2.4 value a later binding may read).
+  std::size_t fibre_block_ = max_fibre_block;
 };
 
 } // namespace mesowall::dpd
