@@ -22,6 +22,8 @@
 #include <mesowall/dpd/terms/fibre_springs.h>
 #include <mesowall/dpd/terms/wlc_pow_springs.h>
 
+#include "scene_test_support.h"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/SparseCore>
@@ -35,25 +37,12 @@ using namespace mesowall::dpd;
 
 namespace {
 
-constexpr double mu0 = 7.64, k1 = 996.6, k2 = 524.6;
+constexpr double mu0 = test::table1_mu0, k2 = test::table1_k2;
 
 /// A small two-fibre sheet (alpha = 30 deg from y) of the table-2 lattice, with edge loads.
 SceneConfig small_sheet(MatrixConfig::Model model, FibreConfig::Layout layout, double size = 2.0) {
-  SceneConfig c;
-  c.name = "hard_sheet";
-  c.geometry.kind = GeometryConfig::Kind::sheet;
-  c.geometry.width = size;
-  c.geometry.length = size;
-  c.geometry.thickness = 0.5;
-  c.geometry.l0 = 0.206;
+  SceneConfig c = test::table2_sheet("hard_sheet", model, size);
   c.fibres.layout = layout;
-  c.fibres.alpha_deg = 30.0;
-  c.fibres.l0 = 0.206;
-  c.fibres.diagonal = {k1, k2};
-  c.matrix.model = model;
-  c.matrix.mu0 = mu0;
-  c.solver.method = SolverConfig::Method::newton;
-  c.solver.force_tolerance = 1e-8;
   LoadStep s;
   s.edge_force_mN = 1.0; // enables edge_forces
   c.load_path = {s};
@@ -261,29 +250,16 @@ TEST(HardCases, FromFibreStretch15NewtonStopsWithAMessageAndFireRelaxesToTheRefe
   EXPECT_TRUE(first_check_failure(s, s.particles.x).empty());
 }
 
-SceneConfig table1_tube() {
-  SceneConfig c;
-  c.name = "hard_tube";
-  c.geometry.kind = GeometryConfig::Kind::tube;
-  c.geometry.radius = 4.745;
-  c.geometry.thickness = 0.43;
-  c.geometry.l0 = 1.485;
-  c.geometry.length = 15.4917;
-  c.fibres.layout = FibreConfig::Layout::two_fibre;
-  c.fibres.alpha_deg = 30.0;
-  c.fibres.l0 = 1.484;
-  c.fibres.diagonal = {k1, k2};
-  c.matrix.model = MatrixConfig::Model::neo_hookean;
-  c.matrix.mu0 = mu0;
-  c.solver.force_tolerance = 1e-8;
-  return c;
+/// The table-1 tube (alpha = 30 deg from the axis) with the neo_hookean matrix.
+SceneConfig hard_tube() {
+  return test::table1_tube("hard_tube", MatrixConfig::Model::neo_hookean);
 }
 
 TEST(HardCases, TubeStretchedTowardsFibreStretch15StopsAtTheExponentCapNamingTheBond) {
   // prescribed axial stretch of the table-1 tube (alpha = 30 deg from the axis): fibre stretch
   // ~1.29 at lambda_z = 1.4; lambda_z = 1.6 needs k2 E^2 beyond the exponent cap (fibre stretch
   // 1.325 at k2 = 524.6)
-  SceneConfig c = table1_tube();
+  SceneConfig c = hard_tube();
   for (double lz : {1.0, 1.2, 1.4, 1.6}) {
     LoadStep s;
     s.axial_stretch = lz;
@@ -309,7 +285,7 @@ TEST(HardCases, TubeStretchedTowardsFibreStretch15StopsAtTheExponentCapNamingThe
 }
 
 TEST(HardCases, TooLargePressureStepIsCutAndReachesTheSmallStepEquilibrium) {
-  SceneConfig one = table1_tube(), many = table1_tube();
+  SceneConfig one = hard_tube(), many = hard_tube();
   LoadStep s0, s1;
   s1.pressure_kPa = 10.0;
   one.load_path = {s0, s1};

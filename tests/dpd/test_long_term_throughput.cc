@@ -10,6 +10,8 @@
 #include <mesowall/dpd/terms/neo_hookean_matrix.h>
 #include <mesowall/dpd/terms/wlc_pow_springs.h>
 
+#include "scene_test_support.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -21,12 +23,7 @@
 using namespace mesowall::dpd;
 
 TEST(TermThroughput, Table2SheetForceEvaluationsPerSecond) {
-  GeometryConfig g;
-  g.kind = GeometryConfig::Kind::sheet;
-  g.width = 10.0;
-  g.length = 10.0;
-  g.thickness = 0.5;
-  g.l0 = 0.206;
+  const GeometryConfig g = test::table2_sheet_geometry();
   FibreConfig fc;
   fc.layout = FibreConfig::Layout::two_fibre;
   fc.alpha_deg = 30.0;

@@ -5,6 +5,8 @@
 #include <mesowall/dpd/mesh/sheet.h>
 #include <mesowall/dpd/mesh/wall.h>
 
+#include "scene_test_support.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -141,11 +143,7 @@ TEST(MeshLattice, PeriodicLocatorFindsPointsAcrossTheSeam) {
 }
 
 TEST(MeshLattice, ResolvedGeometryIsTheGeneratedOne) {
-  GeometryConfig g;
-  g.kind = GeometryConfig::Kind::sheet;
-  g.width = 10;
-  g.length = 10;
-  g.l0 = 0.206;
+  const GeometryConfig g = test::table2_sheet_geometry();
   FibreConfig f;
   const GeometryConfig r = resolved_geometry(g);
   EXPECT_NEAR(r.width, 49 * 0.206, 1e-12);

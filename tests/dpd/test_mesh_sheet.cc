@@ -4,6 +4,8 @@
 #include <mesowall/dpd/mesh/sheet.h>
 #include <mesowall/dpd/mesh/tube.h>
 
+#include "scene_test_support.h"
+
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
@@ -20,29 +22,13 @@ namespace {
 
 constexpr double pi = 3.14159265358979323846;
 
-GeometryConfig table2_sheet() {
-  GeometryConfig g;
-  g.kind = GeometryConfig::Kind::sheet;
-  g.width = 10.0;
-  g.length = 10.0;
-  g.thickness = 0.5;
-  g.l0 = 0.206;
-  return g;
-}
-
-FibreConfig fibres(double alpha, double l0,
-                   FibreConfig::Layout layout = FibreConfig::Layout::two_fibre) {
-  FibreConfig f;
-  f.layout = layout;
-  f.alpha_deg = alpha;
-  f.l0 = l0;
-  return f;
-}
+using test::fibres;
+using test::table2_sheet_geometry;
 
 } // namespace
 
 TEST(MeshSheet, Table2CountsAndGenerationTime) {
-  const GeometryConfig g = table2_sheet();
+  const GeometryConfig g = table2_sheet_geometry();
   struct Row {
     double alpha, l0;
     int paper;
@@ -73,7 +59,7 @@ TEST(MeshSheet, Table2CountsAndGenerationTime) {
 }
 
 TEST(MeshSheet, MatrixIsEquilateralInsideWithStraightEdges) {
-  const GeometryConfig g = table2_sheet();
+  const GeometryConfig g = table2_sheet_geometry();
   const WallMesh m = make_sheet(g, fibres(30, 0));
   const SheetLattice s = sheet_lattice(g);
   int n_equilateral = 0, n_half = 0;
@@ -101,7 +87,7 @@ TEST(MeshSheet, MatrixIsEquilateralInsideWithStraightEdges) {
 }
 
 TEST(MeshSheet, GroupsAreExactlyTheParticlesOnEachEdge) {
-  const GeometryConfig g = table2_sheet();
+  const GeometryConfig g = table2_sheet_geometry();
   for (double alpha : {30.0, 40.0}) {
     const WallMesh m = make_sheet(g, fibres(alpha, alpha == 40 ? 0.204 : 0));
     const SheetLattice s = sheet_lattice(g);
@@ -134,7 +120,7 @@ TEST(MeshSheet, GroupsAreExactlyTheParticlesOnEachEdge) {
 }
 
 TEST(MeshSheet, FibreLatticeIsWholeSymmetricAndAtAlphaFromY) {
-  const GeometryConfig g = table2_sheet();
+  const GeometryConfig g = table2_sheet_geometry();
   for (double alpha : {30.0, 40.0, 60.0}) {
     const FlatWall w = make_sheet_flat(g, fibres(alpha, 0.0, FibreConfig::Layout::four_fibre));
     const double l = w.fibres.side, a = alpha * pi / 180;
@@ -171,7 +157,7 @@ TEST(MeshSheet, FibreLatticeIsWholeSymmetricAndAtAlphaFromY) {
 }
 
 TEST(MeshSheet, Alpha30FibresCoincideWithInteriorLatticeVertices) {
-  const GeometryConfig g = table2_sheet();
+  const GeometryConfig g = table2_sheet_geometry();
   const WallMesh m = make_sheet(g, fibres(30, 0));
   std::set<int> vertices;
   for (const auto& b : m.topology.bindings) {
@@ -190,7 +176,7 @@ TEST(MeshSheet, Alpha30FibresCoincideWithInteriorLatticeVertices) {
 }
 
 TEST(MeshSheet, BindingsReproduceFibrePositions) {
-  const GeometryConfig g = table2_sheet();
+  const GeometryConfig g = table2_sheet_geometry();
   const FlatWall w = make_sheet_flat(g, fibres(40, 0.204, FibreConfig::Layout::four_fibre));
   const WallMesh& m = w.mesh;
   for (std::size_t k = 0; k < m.topology.bindings.size(); ++k) {
@@ -209,7 +195,7 @@ TEST(MeshSheet, BindingsReproduceFibrePositions) {
 }
 
 TEST(MeshSheet, TopologyIsADisc) {
-  const GeometryConfig g = table2_sheet();
+  const GeometryConfig g = table2_sheet_geometry();
   const WallMesh m = make_sheet(g, fibres(40, 0.204));
   std::map<std::pair<int, int>, int> use;
   for (const auto& t : m.topology.triangles)
@@ -240,7 +226,7 @@ TEST(MeshSheet, TopologyIsADisc) {
 }
 
 TEST(MeshSheet, RefinementQuadruplesTheParticles) {
-  GeometryConfig g = table2_sheet();
+  GeometryConfig g = table2_sheet_geometry();
   const FibreConfig f = fibres(40, 0.204);
   int prev_m = 0, prev_f = 0;
   for (int r = 0; r <= 2; ++r) {
@@ -251,8 +237,8 @@ TEST(MeshSheet, RefinementQuadruplesTheParticles) {
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     std::printf("sheet refinement %d: %s, %.1f ms\n", r, w.mesh.summary().c_str(), ms);
     EXPECT_EQ(w.n_clamped, 0);
-    EXPECT_NEAR(sheet_lattice(g).width, sheet_lattice(table2_sheet()).width, 1e-12);
-    EXPECT_NEAR(sheet_lattice(g).length, sheet_lattice(table2_sheet()).length, 1e-12);
+    EXPECT_NEAR(sheet_lattice(g).width, sheet_lattice(table2_sheet_geometry()).width, 1e-12);
+    EXPECT_NEAR(sheet_lattice(g).length, sheet_lattice(table2_sheet_geometry()).length, 1e-12);
     if (r > 0) {
       const double qm = double(w.mesh.n_matrix_particles()) / prev_m;
       const double qf = double(w.mesh.n_fibre_particles()) / prev_f;

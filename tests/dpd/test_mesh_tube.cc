@@ -2,6 +2,8 @@
 // coincidence, bindings, orientation, groups, refinement, topology.
 #include <mesowall/dpd/mesh/tube.h>
 
+#include "scene_test_support.h"
+
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
@@ -18,24 +20,15 @@ namespace {
 
 constexpr double pi = 3.14159265358979323846;
 
+/// The table-1 tube geometry with a requested length (15.43 mm) that the generator rounds to 12
+/// ring spacings.
 GeometryConfig table1_tube() {
-  GeometryConfig g;
-  g.kind = GeometryConfig::Kind::tube;
-  g.radius = 4.745;
-  g.thickness = 0.43;
-  g.l0 = 1.485;
+  GeometryConfig g = test::table1_tube_geometry();
   g.length = 15.43;
   return g;
 }
 
-FibreConfig fibres(double alpha, double l0,
-                   FibreConfig::Layout layout = FibreConfig::Layout::two_fibre) {
-  FibreConfig f;
-  f.layout = layout;
-  f.alpha_deg = alpha;
-  f.l0 = l0;
-  return f;
-}
+using test::fibres;
 
 GeometryConfig table3_tube() {
   GeometryConfig g;

@@ -3,6 +3,8 @@
 #include <mesowall/dpd/run.h>
 #include <mesowall/dpd/scene_builder.h>
 
+#include "scene_test_support.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,19 +13,9 @@ using namespace mesowall::dpd;
 
 namespace {
 
-SceneConfig table1_tube(double alpha = 30.0) {
-  SceneConfig c;
-  c.name = "table1_tube";
-  c.geometry.kind = GeometryConfig::Kind::tube;
-  c.geometry.radius = 4.745;
-  c.geometry.thickness = 0.43;
-  c.geometry.l0 = 1.485;
-  c.geometry.length = 15.43;
-  c.matrix.model = MatrixConfig::Model::neo_hookean;
-  c.fibres.layout = FibreConfig::Layout::two_fibre;
-  c.fibres.alpha_deg = alpha;
-  c.fibres.diagonal = {996.6, 524.6};
-  c.solver.force_tolerance = 1e-8;
+/// The table-1 tube (neo_hookean matrix) loaded 0 ... 20 kPa in 1 kPa steps.
+SceneConfig table1_tube() {
+  SceneConfig c = test::table1_tube("table1_tube", MatrixConfig::Model::neo_hookean);
   for (int k = 0; k <= 20; ++k) {
     LoadStep s;
     s.pressure_kPa = k;

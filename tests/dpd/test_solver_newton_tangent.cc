@@ -5,6 +5,8 @@
 // load-step predictor changes the iterations, not the equilibrium.
 #include <mesowall/dpd/run.h>
 
+#include "scene_test_support.h"
+
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -14,23 +16,7 @@ using namespace mesowall::dpd;
 namespace {
 
 SceneConfig wlc_tube(int p_max_kPa) {
-  SceneConfig c;
-  c.name = "newton_tangent_tube";
-  c.geometry.kind = GeometryConfig::Kind::tube;
-  c.geometry.radius = 4.745;
-  c.geometry.thickness = 0.43;
-  c.geometry.l0 = 1.485;
-  c.geometry.length = 15.4917;
-  c.fibres.layout = FibreConfig::Layout::two_fibre;
-  c.fibres.alpha_deg = 30.0;
-  c.fibres.l0 = 1.484;
-  c.fibres.diagonal = {996.6, 524.6};
-  c.matrix.model = MatrixConfig::Model::wlc_pow;
-  c.matrix.mu0 = 7.64;
-  c.matrix.l_max_ratio = 5.0;
-  c.matrix.pow_exponent = 2.0;
-  c.solver.method = SolverConfig::Method::newton;
-  c.solver.force_tolerance = 1e-8;
+  SceneConfig c = test::table1_tube("newton_tangent_tube", MatrixConfig::Model::wlc_pow);
   for (int k = 0; k <= p_max_kPa; ++k) {
     LoadStep s;
     s.pressure_kPa = k;

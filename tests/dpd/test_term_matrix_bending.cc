@@ -3,6 +3,7 @@
 /// plate's cylindrical bending energy D/(2R^2), force = -grad U (FD), Hessian = -d f/dx (FD), third law, check(),
 /// and that a scene has the term only when its stiffness is positive.
 #include "term_test_support.h"
+#include "scene_test_support.h"
 
 #include <mesowall/dpd/scene_builder.h>
 #include <mesowall/dpd/terms/matrix_bending.h>
@@ -179,11 +180,7 @@ TEST(TermMatrixBending, CheckNamesTheHingeOfADegenerateTriangle) {
 
 TEST(TermMatrixBending, SceneHasTheTermOnlyWithPositiveStiffness) {
   SceneConfig c;
-  c.geometry.kind = GeometryConfig::Kind::tube;
-  c.geometry.radius = 4.745;
-  c.geometry.thickness = 0.43;
-  c.geometry.l0 = 1.485;
-  c.geometry.length = 15.43;
+  c.geometry = test::table1_tube_geometry();
   c.fibres.layout = FibreConfig::Layout::none;
   c.load_path.push_back(LoadStep{});
   auto has = [](const Scene& s) {

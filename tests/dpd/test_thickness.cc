@@ -5,6 +5,8 @@
 #include <mesowall/dpd/mesh/tube.h>
 #include <mesowall/dpd/thickness.h>
 
+#include "scene_test_support.h"
+
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
@@ -32,14 +34,9 @@ WallMesh sheet(double alpha, int refinement = 0) {
 }
 
 WallMesh tube(double alpha) {
-  GeometryConfig g;
-  g.radius = 4.745;
-  g.thickness = 0.43;
-  g.l0 = 1.485;
+  GeometryConfig g = test::table1_tube_geometry();
   g.length = 15.43;
-  FibreConfig f;
-  f.alpha_deg = alpha;
-  return make_tube(g, f);
+  return make_tube(g, test::fibres(alpha, 0.0));
 }
 
 Positions perturbed(const WallMesh& m, double amplitude, unsigned seed) {
@@ -150,16 +147,7 @@ TEST(Thickness, RejectsMismatchedInput) {
 }
 
 TEST(Thickness, TimingOnTheTable2Sheet) {
-  GeometryConfig g;
-  g.kind = GeometryConfig::Kind::sheet;
-  g.width = 10;
-  g.length = 10;
-  g.thickness = 0.5;
-  g.l0 = 0.206;
-  FibreConfig f;
-  f.alpha_deg = 40;
-  f.l0 = 0.204;
-  const WallMesh m = make_sheet(g, f);
+  const WallMesh m = make_sheet(test::table2_sheet_geometry(), test::fibres(40, 0.204));
   const ThicknessField field(m);
   const Positions x = perturbed(m, 0.01, 3);
   Eigen::VectorXd hp, ht;

@@ -7,6 +7,8 @@
 #include <mesowall/dpd/run.h>
 #include <mesowall/dpd/scene_builder.h>
 
+#include "scene_test_support.h"
+
 #include <gtest/gtest.h>
 
 #include <cctype>
@@ -175,18 +177,7 @@ int components(const Element& a) {
 
 /// Table-2-like small sheet with fibres, wlc_pow matrix and edge loads, stretched and perturbed.
 Scene deformed_sheet() {
-  SceneConfig c;
-  c.name = "vtk_sheet";
-  c.geometry.kind = GeometryConfig::Kind::sheet;
-  c.geometry.width = 2.0;
-  c.geometry.length = 2.0;
-  c.geometry.thickness = 0.5;
-  c.geometry.l0 = 0.206;
-  c.fibres.layout = FibreConfig::Layout::two_fibre;
-  c.fibres.alpha_deg = 30.0;
-  c.fibres.l0 = 0.206;
-  c.fibres.diagonal = {996.6, 524.6};
-  c.matrix.model = MatrixConfig::Model::wlc_pow;
+  SceneConfig c = test::table2_sheet("vtk_sheet", MatrixConfig::Model::wlc_pow);
   LoadStep s;
   s.edge_force_mN = 1.0;
   c.load_path = {s};
@@ -355,16 +346,7 @@ TEST(VtkOutput, ParserRejectsMalformedXml) {
 }
 
 TEST(VtkOutput, QuasiStaticRunWritesOneFilePairPerLoadStepAndPvdCollections) {
-  SceneConfig c;
-  c.name = "vtk_run";
-  c.geometry.kind = GeometryConfig::Kind::sheet;
-  c.geometry.width = 2.0;
-  c.geometry.length = 2.0;
-  c.geometry.thickness = 0.5;
-  c.geometry.l0 = 0.206;
-  c.fibres.layout = FibreConfig::Layout::two_fibre;
-  c.fibres.l0 = 0.206;
-  c.fibres.diagonal = {996.6, 524.6};
+  SceneConfig c = test::table2_sheet("vtk_run", MatrixConfig::Model::neo_hookean);
   for (double f : {0.0, 0.5, 1.0}) {
     LoadStep s;
     s.edge_force_mN = f;

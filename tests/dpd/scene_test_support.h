@@ -1,0 +1,90 @@
+#pragma once
+/// @file scene_test_support.h
+/// @brief Test-only configurations of the paper's scenes (SPEC §5): the table-1 tube and the
+/// table-2 sheet lattice, so that the tests share one definition of their parameters instead of
+/// repeating them. Only inputs (geometry, material, solver tolerance); each test adds its load path
+/// and what it varies.
+
+#include <mesowall/dpd/scene_config.h>
+
+#include <string>
+
+namespace mesowall::dpd::test {
+
+/// Table-1 material (paper fig. 3, SPEC §5): matrix shear modulus (kPa), fibre k1 (kPa), k2.
+constexpr double table1_mu0 = 7.64, table1_k1 = 996.6, table1_k2 = 524.6;
+
+/// Geometry of the table-1 tube: R = 4.745 mm, H = 0.43 mm, matrix l0 = 1.485 mm, length
+/// 15.4917 mm (12 ring spacings of the 20-particle ring: 260 matrix particles).
+inline GeometryConfig table1_tube_geometry() {
+  GeometryConfig g;
+  g.kind = GeometryConfig::Kind::tube;
+  g.radius = 4.745;
+  g.thickness = 0.43;
+  g.l0 = 1.485;
+  g.length = 15.4917;
+  return g;
+}
+
+/// Geometry of a table-2 sheet lattice (matrix l0 = 0.206 mm, H = 0.5 mm) of size x size mm.
+inline GeometryConfig table2_sheet_geometry(double size = 10.0) {
+  GeometryConfig g;
+  g.kind = GeometryConfig::Kind::sheet;
+  g.width = size;
+  g.length = size;
+  g.thickness = 0.5;
+  g.l0 = 0.206;
+  return g;
+}
+
+/// Fibre layout at alpha_deg with requested diamond side l0 (<= 0: from the matrix l0); no law.
+inline FibreConfig fibres(double alpha_deg, double l0,
+                          FibreConfig::Layout layout = FibreConfig::Layout::two_fibre) {
+  FibreConfig f;
+  f.layout = layout;
+  f.alpha_deg = alpha_deg;
+  f.l0 = l0;
+  return f;
+}
+
+/// The table-1 alpha = 30° tube scene: two fibre families at ±30° from the axis (requested
+/// diamond side 1.484 mm, the table's for alpha = 30°), k1 = 996.6 kPa, k2 = 524.6, the given
+/// matrix model with mu0 = 7.64 kPa (wlc_pow: l_max/l0 = 5, m = 2), Newton to a relative force
+/// residual of 1e-8. No load path.
+inline SceneConfig table1_tube(const std::string& name, MatrixConfig::Model model) {
+  SceneConfig c;
+  c.name = name;
+  c.geometry = table1_tube_geometry();
+  c.fibres.layout = FibreConfig::Layout::two_fibre;
+  c.fibres.alpha_deg = 30.0;
+  c.fibres.l0 = 1.484;
+  c.fibres.diagonal = {table1_k1, table1_k2};
+  c.matrix.model = model;
+  c.matrix.mu0 = table1_mu0;
+  c.matrix.l_max_ratio = 5.0;
+  c.matrix.pow_exponent = 2.0;
+  c.solver.method = SolverConfig::Method::newton;
+  c.solver.force_tolerance = 1e-8;
+  return c;
+}
+
+/// A size x size mm sheet of the table-2 lattice (matrix and fibre l0 = 0.206 mm, H = 0.5 mm),
+/// two fibre families at ±30° from y with the table-1/2 k1, k2, the given matrix model with
+/// mu0 = 7.64 kPa, Newton to 1e-8. No load path.
+inline SceneConfig table2_sheet(const std::string& name, MatrixConfig::Model model,
+                                double size = 2.0) {
+  SceneConfig c;
+  c.name = name;
+  c.geometry = table2_sheet_geometry(size);
+  c.fibres.layout = FibreConfig::Layout::two_fibre;
+  c.fibres.alpha_deg = 30.0;
+  c.fibres.l0 = 0.206;
+  c.fibres.diagonal = {table1_k1, table1_k2};
+  c.matrix.model = model;
+  c.matrix.mu0 = table1_mu0;
+  c.solver.method = SolverConfig::Method::newton;
+  c.solver.force_tolerance = 1e-8;
+  return c;
+}
+
+} // namespace mesowall::dpd::test
