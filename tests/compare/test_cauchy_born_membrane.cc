@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cmath>
 #include <iostream>
+#include <string>
 
 using namespace mesowall;
 using namespace mesowall::compare;
@@ -46,6 +47,18 @@ double rel(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
 const std::vector<std::pair<double, double>> stretches{
     {1.0, 1.0},  {1.05, 1.0}, {1.0, 1.05}, {1.3, 0.9},  {0.9, 1.3},  {1.2, 1.2},
     {1.6, 0.85}, {0.8, 0.8},  {1.1, 1.25}, {1.45, 1.1}, {0.95, 1.02}};
+
+/// Expects the membrane tensions of a and b to agree within 1e-6 (relative) at every stretch of
+/// `stretches` but F = I; `what` names the case in a failure message.
+template <class A, class B>
+void expect_same_tensions(const A& a, const B& b, const std::string& what) {
+  for (auto [l1, l2] : stretches) {
+    if (l1 == 1.0 && l2 == 1.0)
+      continue;
+    EXPECT_LT(rel(a.tensions(l1, l2), b.tensions(l1, l2)), 1e-6)
+        << what << ", l = (" << l1 << ", " << l2 << ")";
+  }
+}
 
 } // namespace
 
@@ -84,12 +97,7 @@ TEST(CauchyBornMembrane, NeoHookeanLatticeIsTheGohMembraneOnSheets) {
     const Case c = sheet_case(alpha, dpd::MatrixConfig::Model::neo_hookean);
     const CauchyBornMembrane cb(c);
     const auto goh = goh_membrane_law(c);
-    for (auto [l1, l2] : stretches) {
-      if (l1 == 1.0 && l2 == 1.0)
-        continue;
-      EXPECT_LT(rel(cb.tensions(l1, l2), goh.tensions(l1, l2)), 1e-6)
-          << "alpha " << alpha << " l = (" << l1 << ", " << l2 << ")";
-    }
+    expect_same_tensions(cb, goh, "alpha " + std::to_string(alpha));
   }
 }
 
@@ -106,12 +114,7 @@ TEST(CauchyBornMembrane, FourFibreNeoHookeanLatticeIsTheGohMembrane) {
   c.dpd.fibre_l0 = 0.04311;
   const CauchyBornMembrane cb(c);
   const auto goh = goh_membrane_law(c);
-  for (auto [l1, l2] : stretches) {
-    if (l1 == 1.0 && l2 == 1.0)
-      continue;
-    EXPECT_LT(rel(cb.tensions(l1, l2), goh.tensions(l1, l2)), 1e-6)
-        << "l = (" << l1 << ", " << l2 << ")";
-  }
+  expect_same_tensions(cb, goh, "four-fibre neo_hookean");
   // The paper's four-fibre matrix (table 3: wlc_pow, k_a = 0, l_max/l0 = 2) on the same lattice:
   // independent of the patch size, stress-free at F = I.
   Case w = c;
@@ -124,12 +127,7 @@ TEST(CauchyBornMembrane, FourFibreNeoHookeanLatticeIsTheGohMembrane) {
   const CauchyBornMembrane a(w, small), b(w, big);
   EXPECT_GT(b.n_particles(), 2 * a.n_particles());
   EXPECT_LT(a.tensions(1.0, 1.0).norm(), 1e-9);
-  for (auto [l1, l2] : stretches) {
-    if (l1 == 1.0 && l2 == 1.0)
-      continue;
-    EXPECT_LT(rel(a.tensions(l1, l2), b.tensions(l1, l2)), 1e-6)
-        << "wlc_pow l = (" << l1 << ", " << l2 << ")";
-  }
+  expect_same_tensions(a, b, "four-fibre wlc_pow");
 }
 
 TEST(CauchyBornMembrane, IndependentOfPatchSize) {
@@ -141,12 +139,7 @@ TEST(CauchyBornMembrane, IndependentOfPatchSize) {
       big.window_periods = 6;
       const CauchyBornMembrane a(c, small), b(c, big);
       EXPECT_GT(b.n_particles(), 2 * a.n_particles());
-      for (auto [l1, l2] : stretches) {
-        if (l1 == 1.0 && l2 == 1.0)
-          continue;
-        EXPECT_LT(rel(a.tensions(l1, l2), b.tensions(l1, l2)), 1e-6)
-            << "alpha " << alpha << " l = (" << l1 << ", " << l2 << ")";
-      }
+      expect_same_tensions(a, b, "alpha " + std::to_string(alpha));
     }
 }
 

@@ -17,6 +17,8 @@
 #include "mesowall/continuum/fe/fe_problem.h"
 #include "mesowall/continuum/thick_wall.h"
 
+#include "convergence_test_support.h"
+
 #include <deal.II/base/mpi.h>
 
 #include <gtest/gtest.h>
@@ -29,16 +31,7 @@ using namespace mesowall::continuum;
 
 namespace {
 
-/// Least-squares slope of log(e) against log(h).
-double fitted_order(const std::vector<double>& h, const std::vector<double>& e) {
-  const std::size_t n = h.size();
-  double sx = 0, sy = 0, sxx = 0, sxy = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double x = std::log(h[i]), y = std::log(e[i]);
-    sx += x, sy += y, sxx += x * x, sxy += x * y;
-  }
-  return (n * sxy - sx * sy) / (n * sxx - sx * sx);
-}
+using test::fitted_order;
 
 struct TubeStudy {
   GohParameters material;
@@ -100,6 +93,16 @@ std::vector<double> run_levels(const TubeStudy& s, int n_levels, std::vector<dou
   return err;
 }
 
+/// Levels 0 ... 2: the fitted order of the r_in error is the expected O(h³) (within 0.3) and the
+/// finest level's relative error is below 1e-4.
+void expect_third_order_convergence(const TubeStudy& s) {
+  std::vector<double> h;
+  const std::vector<double> e = run_levels(s, 3, h);
+  const double expected = 3.0;
+  EXPECT_GE(fitted_order(h, e), expected - 0.3);
+  EXPECT_LT(e.back(), 1e-4);
+}
+
 } // namespace
 
 /// Two-fibre tube of paper fig. 3 / table 1 (α = 30° from the axis) at λz = 1, P = 8 kPa. (With
@@ -115,11 +118,7 @@ TEST(FeTube, TwoFibreStretchedTubeConvergesToThickWallUnderRefinement) {
   s.loads = {4.0, 8.0};
   s.n_circumferential0 = 2; // coarse in θ: errors well above the round-off floor (~1e-7)
   s.bulk_ratio = 1e6; // K = 1e6 μ, 2e6 μ (extrapolated): MUMPS found K = 2e7 μ singular at level 2
-  std::vector<double> h;
-  const std::vector<double> e = run_levels(s, 3, h);
-  const double expected = 3.0;
-  EXPECT_GE(fitted_order(h, e), expected - 0.3);
-  EXPECT_LT(e.back(), 1e-4);
+  expect_third_order_convergence(s);
 }
 
 /// Four-fibre murine carotid of paper fig. 5 / table 3 at λz = 1.73, P = 100 mmHg.
@@ -131,11 +130,7 @@ TEST(FeTube, FourFibreStretchedTubeConvergesToThickWallUnderRefinement) {
   s.mode = fe::AxialMode::stretch;
   s.lambda_z = 1.73;
   s.loads = {6.0, 100 * 0.133322};
-  std::vector<double> h;
-  const std::vector<double> e = run_levels(s, 3, h);
-  const double expected = 3.0;
-  EXPECT_GE(fitted_order(h, e), expected - 0.3);
-  EXPECT_LT(e.back(), 1e-4);
+  expect_third_order_convergence(s);
 }
 
 /// The hard case (issue 3): two-fibre α = 30°, k2 = 524.6, open ends, 0 ... 20 kPa in the

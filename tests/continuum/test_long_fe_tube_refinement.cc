@@ -9,6 +9,8 @@
 #include "mesowall/continuum/fe/fe_problem.h"
 #include "mesowall/continuum/thick_wall.h"
 
+#include "convergence_test_support.h"
+
 #include <deal.II/base/mpi.h>
 
 #include <gtest/gtest.h>
@@ -22,15 +24,7 @@ using namespace mesowall::continuum;
 
 namespace {
 
-double fitted_order(const std::vector<double>& h, const std::vector<double>& e) {
-  const std::size_t n = h.size();
-  double sx = 0, sy = 0, sxx = 0, sxy = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double x = std::log(h[i]), y = std::log(e[i]);
-    sx += x, sy += y, sxx += x * x, sxy += x * y;
-  }
-  return (n * sxy - sx * sy) / (n * sxx - sx * sx);
-}
+using test::fitted_order;
 
 /// Prints the table for levels 0 ... n_levels − 1 and returns the max relative r_in errors.
 std::vector<double> table(double bulk_ratio, int n_levels, int degree, std::vector<double>& h) {

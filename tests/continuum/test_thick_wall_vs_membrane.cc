@@ -5,6 +5,8 @@
 #include "mesowall/continuum/membrane.h"
 #include "mesowall/continuum/thick_wall.h"
 
+#include "convergence_test_support.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -31,19 +33,6 @@ Difference open_tube_difference(double alpha_deg, double h_over_r) {
           std::abs(a.outer_diameter / b.outer_diameter - 1.0)};
 }
 
-/// Least-squares slope of ln y against ln x.
-double log_slope(const std::vector<double>& x, const std::vector<double>& y) {
-  double sx = 0, sy = 0, sxx = 0, sxy = 0;
-  const double n = static_cast<double>(x.size());
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    const double lx = std::log(x[i]), ly = std::log(y[i]);
-    sx += lx;
-    sy += ly;
-    sxx += lx * lx;
-    sxy += lx * ly;
-  }
-  return (n * sxy - sx * sy) / (n * sxx - sx * sx);
-}
 } // namespace
 
 TEST(ThickWallVsMembrane, AgreeWithinOnePercentAtHOverR001) {
@@ -67,7 +56,7 @@ TEST(ThickWallVsMembrane, DifferenceIsFirstOrderInHOverR) {
       dt.push_back(d.lambda_theta);
       dz.push_back(d.lambda_z);
     }
-    const double st = log_slope(hr, dt), sz = log_slope(hr, dz);
+    const double st = test::fitted_order(hr, dt), sz = test::fitted_order(hr, dz);
     std::printf("alpha %2.0f: observed order of the membrane error in lambda_theta %.3f, "
                 "lambda_z %.3f\n",
                 alpha, st, sz);

@@ -7,6 +7,8 @@
 #include <mesowall/dpd/force_term.h>
 #include <mesowall/dpd/wall_mesh.h>
 
+#include <gtest/gtest.h>
+
 #include <Eigen/Dense>
 #include <Eigen/SparseCore>
 
@@ -14,6 +16,7 @@
 #include <cmath>
 #include <map>
 #include <random>
+#include <string>
 #include <vector>
 
 namespace mesowall::dpd::test {
@@ -308,6 +311,40 @@ inline double max_diagonal_block_eigenvalue(const Eigen::MatrixXd& h) {
     m = std::max(m, es.eigenvalues().cwiseAbs().maxCoeff());
   }
   return m;
+}
+
+/// Finite-difference steps and tolerances of expect_consistent_term() (relative measures of
+/// force_gradient_error, hessian_error, net_force_torque and virial_error above).
+struct TermChecks {
+  double force_step = 1e-6;   ///< FD step of the energy gradient
+  double hessian_step = 1e-6; ///< FD step of the force Jacobian
+  double force = 1e-6;        ///< f against -grad U
+  double hessian = 1e-6;      ///< H against -d f / d x
+  double asymmetry = 1e-12;   ///< H - H^T
+  double net_force = 1e-13;   ///< |sum f|
+  double net_torque = 1e-13;  ///< |sum x x f|
+  double virial = 1e-12;      ///< add_virial against sum x (x) f
+  double bound_slack = 0.0;   ///< stiffness_bound (1 + slack) >= largest diagonal-block eigenvalue
+};
+
+/// The consistency checks of a conservative term with a Hessian at x: force = -grad U (FD),
+/// Hessian = -d f / d x (FD) and symmetric, Newton's third law (zero net force and torque), the
+/// virial, and the stiffness bound above every particle's diagonal Hessian block. `what` labels
+/// a failure.
+inline void expect_consistent_term(const ForceTerm& term, const Positions& x, const TermChecks& c,
+                                   const std::string& what = {}) {
+  EXPECT_LT(force_gradient_error(term, x, c.force_step), c.force) << what;
+  double asym = 1.0;
+  EXPECT_LT(hessian_error(term, x, c.hessian_step, &asym), c.hessian) << what;
+  EXPECT_LT(asym, c.asymmetry) << what;
+  double fr, tr;
+  net_force_torque(term, x, fr, tr);
+  EXPECT_LT(fr, c.net_force) << what;
+  EXPECT_LT(tr, c.net_torque) << what;
+  EXPECT_LT(virial_error(term, x), c.virial) << what;
+  EXPECT_GE(term.stiffness_bound(x) * (1.0 + c.bound_slack),
+            max_diagonal_block_eigenvalue(dense_hessian(term, x)))
+      << what;
 }
 
 } // namespace mesowall::dpd::test

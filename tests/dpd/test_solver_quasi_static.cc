@@ -63,6 +63,24 @@ struct Chain {
   }
 };
 
+/// A 3-particle chain of bounded-tension springs T = t_max tanh(u / s) (t_max = 1, s = 0.1,
+/// pinned first particle), and the load applier that sets the end force to a load step's edge
+/// force and restores the chain's constraints.
+struct BoundedTensionChain {
+  Chain chain{3, 1, true};
+  LoadApplier apply;
+  BoundedTensionChain() {
+    chain.springs->t_max = 1.0;
+    chain.springs->s = 0.1;
+    apply = [this](Scene&, const LoadStep& load, const LoadStep&, Constraints& cons) {
+      chain.load->factor = load.edge_force_mN;
+      cons = chain.constraints;
+    };
+  }
+  BoundedTensionChain(const BoundedTensionChain&) = delete; // apply refers to this chain
+  BoundedTensionChain& operator=(const BoundedTensionChain&) = delete;
+};
+
 } // namespace
 
 TEST(SolverQuasiStatic, NewtonReachesStiffeningChainEquilibriumToTolerance) {
@@ -138,20 +156,15 @@ TEST(SolverQuasiStatic, LineSearchKeepsWlcLikeSpringInsideLmax) {
 TEST(SolverQuasiStatic, LoadStepIsCutWhenTheFullIncrementFails) {
   // Bounded tension Tmax tanh(u/s): at F = 0.999 Tmax, a few Newton iterations from rest are not
   // enough; half and quarter increments are.
-  Chain c(3, 1, true);
-  c.springs->t_max = 1.0;
-  c.springs->s = 0.1;
+  BoundedTensionChain b;
+  Chain& c = b.chain;
   EquilibriumOptions o;
   o.tolerance = 1e-10;
   o.max_iterations = 4;
   NewtonSolver newton(o);
-  LoadApplier apply = [&](Scene&, const LoadStep& load, const LoadStep&, Constraints& cons) {
-    c.load->factor = load.edge_force_mN;
-    cons = c.constraints;
-  };
   LoadStep from, to;
   to.edge_force_mN = 0.999;
-  const LoadStepOutcome out = solve_load_step(c.scene, newton, apply, from, to, 0, 12);
+  const LoadStepOutcome out = solve_load_step(c.scene, newton, b.apply, from, to, 0, 12);
   EXPECT_TRUE(out.report.converged);
   EXPECT_GE(out.n_cuts, 1);
   EXPECT_GE(out.n_substeps, 2);
@@ -162,21 +175,16 @@ TEST(SolverQuasiStatic, LoadStepIsCutWhenTheFullIncrementFails) {
 
 TEST(SolverQuasiStatic, ImpossibleLoadStopsWithClearMessage) {
   // Tension is bounded by Tmax = 1: F = 1.5 has no equilibrium.
-  Chain c(3, 1, true);
-  c.springs->t_max = 1.0;
-  c.springs->s = 0.1;
+  BoundedTensionChain b;
+  Chain& c = b.chain;
   EquilibriumOptions o;
   o.tolerance = 1e-10;
   o.max_iterations = 30;
   NewtonSolver newton(o);
-  LoadApplier apply = [&](Scene&, const LoadStep& load, const LoadStep&, Constraints& cons) {
-    c.load->factor = load.edge_force_mN;
-    cons = c.constraints;
-  };
   LoadStep from, to;
   to.edge_force_mN = 1.5;
   try {
-    solve_load_step(c.scene, newton, apply, from, to, 7, 4);
+    solve_load_step(c.scene, newton, b.apply, from, to, 7, 4);
     FAIL() << "an impossible load step was reported as converged";
   } catch (const DivergenceError& e) {
     const std::string m = e.what();
@@ -196,22 +204,17 @@ TEST(SolverQuasiStatic, FailingLoadStepStopsWithinItsIterationBudget) {
   // No equilibrium (F = 1.5 > Tmax): the load step must give up after at most
   // N + 2 max_cuts min(N, max(20, N/8)) solver iterations (load_stepping.h), say which limit it
   // hit, and leave the solver's own iteration limit unchanged.
-  Chain c(3, 1, true);
-  c.springs->t_max = 1.0;
-  c.springs->s = 0.1;
+  BoundedTensionChain b;
+  Chain& c = b.chain;
   EquilibriumOptions o;
   o.tolerance = 1e-10;
   o.max_iterations = 200;
   NewtonSolver newton(o);
-  LoadApplier apply = [&](Scene&, const LoadStep& load, const LoadStep&, Constraints& cons) {
-    c.load->factor = load.edge_force_mN;
-    cons = c.constraints;
-  };
   LoadStep from, to;
   to.edge_force_mN = 1.5;
   const int max_cuts = 8, budget = 200 + 2 * max_cuts * 25;
   try {
-    solve_load_step(c.scene, newton, apply, from, to, 3, max_cuts);
+    solve_load_step(c.scene, newton, b.apply, from, to, 3, max_cuts);
     FAIL() << "an impossible load step was reported as converged";
   } catch (const DivergenceError& e) {
     const std::string m = e.what();

@@ -36,16 +36,9 @@ TEST(TermBinding, ForceIsMinusEnergyGradientHessianThirdLawVirial) {
   FibreMatrixBinding term(m, 3e4);
   for (unsigned seed : {4u, 5u}) {
     const Positions x = perturbed(m.X0, 0.1, seed);
-    EXPECT_LT(force_gradient_error(term, x, 1e-6), 1e-6);
-    double asym = 1.0;
-    EXPECT_LT(hessian_error(term, x, 1e-6, &asym), 1e-6);
-    EXPECT_LT(asym, 1e-14);
-    double fr, tr;
-    net_force_torque(term, x, fr, tr);
-    EXPECT_LT(fr, 1e-13);
-    EXPECT_LT(tr, 1e-13);
-    EXPECT_LT(virial_error(term, x), 1e-12);
-    EXPECT_GE(term.stiffness_bound(x) * (1 + 1e-12),
-              max_diagonal_block_eigenvalue(dense_hessian(term, x)));
+    TermChecks c;
+    c.asymmetry = 1e-14;
+    c.bound_slack = 1e-12;
+    expect_consistent_term(term, x, c, "seed " + std::to_string(seed));
   }
 }

@@ -124,16 +124,9 @@ TEST(TermFibreSprings, ForceIsMinusEnergyGradientHessianThirdLawVirial) {
   for (unsigned seed : {1u, 2u}) {
     // stretched so that most (not all) bonds are in tension
     const Positions x = perturbed(1.12 * m.X0, 0.05, seed);
-    EXPECT_LT(force_gradient_error(term, x, 1e-6), 1e-6);
-    double asym = 1.0;
-    EXPECT_LT(hessian_error(term, x, 1e-7, &asym), 1e-6);
-    EXPECT_LT(asym, 1e-12);
-    double fr, tr;
-    net_force_torque(term, x, fr, tr);
-    EXPECT_LT(fr, 1e-13);
-    EXPECT_LT(tr, 1e-13);
-    EXPECT_LT(virial_error(term, x), 1e-12);
-    EXPECT_GE(term.stiffness_bound(x), max_diagonal_block_eigenvalue(dense_hessian(term, x)));
+    TermChecks c;
+    c.hessian_step = 1e-7;
+    expect_consistent_term(term, x, c, "seed " + std::to_string(seed));
   }
 }
 

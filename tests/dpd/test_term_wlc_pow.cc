@@ -20,6 +20,15 @@ using namespace mesowall::dpd::test;
 namespace {
 constexpr double mu0 = 7.64, h0 = 0.5, l0 = 0.206;
 
+/// FD steps and tolerances of the consistency checks of the matrix terms (wlc_pow, area) here.
+TermChecks matrix_term_checks() {
+  TermChecks c;
+  c.force_step = 1e-7;
+  c.hessian_step = 1e-8;
+  c.net_torque = 1e-12;
+  return c;
+}
+
 Particles particles_with_thickness(const Positions& x, const Eigen::VectorXd& h) {
   Particles p;
   p.resize(x.cols());
@@ -99,16 +108,7 @@ TEST(TermWlcPow, ForceIsMinusEnergyGradientHessianThirdLawVirial) {
     const Positions x = perturbed(1.15 * m.X0, 0.12 * l0, 7);
     Eigen::VectorXd h = Eigen::VectorXd::Random(m.X0.cols()).array() * 0.1 + h0;
     term.update_coefficients(particles_with_thickness(x, h)); // then frozen
-    EXPECT_LT(force_gradient_error(term, x, 1e-7), 1e-6) << mm;
-    double asym = 1.0;
-    EXPECT_LT(hessian_error(term, x, 1e-8, &asym), 1e-6) << mm;
-    EXPECT_LT(asym, 1e-12);
-    double fr, tr;
-    net_force_torque(term, x, fr, tr);
-    EXPECT_LT(fr, 1e-13);
-    EXPECT_LT(tr, 1e-12);
-    EXPECT_LT(virial_error(term, x), 1e-12);
-    EXPECT_GE(term.stiffness_bound(x), max_diagonal_block_eigenvalue(dense_hessian(term, x)));
+    expect_consistent_term(term, x, matrix_term_checks(), "m = " + std::to_string(mm));
   }
 }
 
@@ -122,16 +122,7 @@ TEST(TermAreaConstraint, ForceIsMinusEnergyGradientHessianThirdLawVirial) {
   p.resize(x.cols());
   p.x = perturbed(x, 0.02 * l0, 2);
   term.update_coefficients(p); // h_t = h_t0 A0/A at p.x, frozen
-  EXPECT_LT(force_gradient_error(term, x, 1e-7), 1e-6);
-  double asym = 1.0;
-  EXPECT_LT(hessian_error(term, x, 1e-8, &asym), 1e-6);
-  EXPECT_LT(asym, 1e-12);
-  double fr, tr;
-  net_force_torque(term, x, fr, tr);
-  EXPECT_LT(fr, 1e-13);
-  EXPECT_LT(tr, 1e-12);
-  EXPECT_LT(virial_error(term, x), 1e-12);
-  EXPECT_GE(term.stiffness_bound(x), max_diagonal_block_eigenvalue(dense_hessian(term, x)));
+  expect_consistent_term(term, x, matrix_term_checks());
 }
 
 TEST(TermAreaConstraint, FrozenThicknessIsH0A0OverA) {
