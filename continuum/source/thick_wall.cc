@@ -21,6 +21,19 @@ RootOptions options(bool warm, double scale) {
   o.x_max = 1e3 * scale;
   return o;
 }
+
+/// Legendre P_n(x) and its derivative P_n'(x) (|x| < 1) by the three-term recurrence.
+void legendre(int n, double x, double& pn, double& dpn) {
+  double p0 = 1.0, p1 = x;
+  for (int k = 2; k <= n; ++k) {
+    const double p2 = ((2.0 * k - 1.0) * x * p1 - (k - 1.0) * p0) / k;
+    p0 = p1;
+    p1 = p2;
+  }
+  pn = n == 1 ? x : p1;
+  const double pm = n == 1 ? 1.0 : p0;
+  dpn = n * (x * pn - pm) / (x * x - 1.0);
+}
 } // namespace
 
 void gauss_legendre(int n, std::vector<double>& nodes, std::vector<double>& weights) {
@@ -29,31 +42,16 @@ void gauss_legendre(int n, std::vector<double>& nodes, std::vector<double>& weig
   nodes.assign(static_cast<std::size_t>(n), 0.0);
   weights.assign(static_cast<std::size_t>(n), 0.0);
   for (int i = 0; i < n; ++i) {
-    double x = std::cos(pi * (i + 0.75) / (n + 0.5)), dp = 1.0;
+    double x = std::cos(pi * (i + 0.75) / (n + 0.5)), pn = 0.0, dp = 1.0;
     for (int it = 0; it < 100; ++it) {
-      // Legendre P_n(x) and its derivative by the three-term recurrence.
-      double p0 = 1.0, p1 = x;
-      for (int k = 2; k <= n; ++k) {
-        const double p2 = ((2.0 * k - 1.0) * x * p1 - (k - 1.0) * p0) / k;
-        p0 = p1;
-        p1 = p2;
-      }
-      const double pn = n == 1 ? x : p1, pm = n == 1 ? 1.0 : p0;
-      dp = n * (x * pn - pm) / (x * x - 1.0);
+      legendre(n, x, pn, dp);
       const double dx = pn / dp;
       x -= dx;
       if (std::abs(dx) < 1e-16)
         break;
     }
     // Recompute the derivative at the converged node.
-    double p0 = 1.0, p1 = x;
-    for (int k = 2; k <= n; ++k) {
-      const double p2 = ((2.0 * k - 1.0) * x * p1 - (k - 1.0) * p0) / k;
-      p0 = p1;
-      p1 = p2;
-    }
-    const double pn = n == 1 ? x : p1, pm = n == 1 ? 1.0 : p0;
-    dp = n * (x * pn - pm) / (x * x - 1.0);
+    legendre(n, x, pn, dp);
     nodes[static_cast<std::size_t>(i)] = -x;
     weights[static_cast<std::size_t>(i)] = 2.0 / ((1.0 - x * x) * dp * dp);
   }

@@ -3,11 +3,15 @@
 /// @brief Test-only configurations of the paper's scenes (SPEC §5): the table-1 tube and the
 /// table-2 sheet lattice, so that the tests share one definition of their parameters instead of
 /// repeating them. Only inputs (geometry, material, solver tolerance); each test adds its load path
-/// and what it varies.
+/// and what it varies. Plus edge counts of a generated surface for the mesh topology tests.
 
 #include <mesowall/dpd/scene_config.h>
+#include <mesowall/dpd/wall_mesh.h>
 
+#include <algorithm>
+#include <map>
 #include <string>
+#include <utility>
 
 namespace mesowall::dpd::test {
 
@@ -47,17 +51,18 @@ inline FibreConfig fibres(double alpha_deg, double l0,
   return f;
 }
 
-/// The table-1 alpha = 30° tube scene: two fibre families at ±30° from the axis (requested
-/// diamond side 1.484 mm, the table's for alpha = 30°), k1 = 996.6 kPa, k2 = 524.6, the given
-/// matrix model with mu0 = 7.64 kPa (wlc_pow: l_max/l0 = 5, m = 2), Newton to a relative force
-/// residual of 1e-8. No load path.
-inline SceneConfig table1_tube(const std::string& name, MatrixConfig::Model model) {
+/// A two-fibre scene on geometry g with the paper's table-1/2 material: fibre families at ±30°
+/// (from the tube axis / the sheet's y axis) with requested diamond side fibre_l0,
+/// k1 = 996.6 kPa, k2 = 524.6; the given matrix model with mu0 = 7.64 kPa (wlc_pow:
+/// l_max/l0 = 5, m = 2); Newton to a relative force residual of 1e-8. No load path.
+inline SceneConfig two_fibre_scene(const std::string& name, const GeometryConfig& g,
+                                   double fibre_l0, MatrixConfig::Model model) {
   SceneConfig c;
   c.name = name;
-  c.geometry = table1_tube_geometry();
+  c.geometry = g;
   c.fibres.layout = FibreConfig::Layout::two_fibre;
   c.fibres.alpha_deg = 30.0;
-  c.fibres.l0 = 1.484;
+  c.fibres.l0 = fibre_l0;
   c.fibres.diagonal = {table1_k1, table1_k2};
   c.matrix.model = model;
   c.matrix.mu0 = table1_mu0;
@@ -68,23 +73,40 @@ inline SceneConfig table1_tube(const std::string& name, MatrixConfig::Model mode
   return c;
 }
 
-/// A size x size mm sheet of the table-2 lattice (matrix and fibre l0 = 0.206 mm, H = 0.5 mm),
-/// two fibre families at ±30° from y with the table-1/2 k1, k2, the given matrix model with
-/// mu0 = 7.64 kPa, Newton to 1e-8. No load path.
+/// The table-1 alpha = 30° tube scene (requested diamond side 1.484 mm, the table's for 30°).
+inline SceneConfig table1_tube(const std::string& name, MatrixConfig::Model model) {
+  return two_fibre_scene(name, table1_tube_geometry(), 1.484, model);
+}
+
+/// A size x size mm sheet of the table-2 alpha = 30° lattice (matrix and fibre l0 = 0.206 mm).
 inline SceneConfig table2_sheet(const std::string& name, MatrixConfig::Model model,
                                 double size = 2.0) {
-  SceneConfig c;
-  c.name = name;
-  c.geometry = table2_sheet_geometry(size);
-  c.fibres.layout = FibreConfig::Layout::two_fibre;
-  c.fibres.alpha_deg = 30.0;
-  c.fibres.l0 = 0.206;
-  c.fibres.diagonal = {table1_k1, table1_k2};
-  c.matrix.model = model;
-  c.matrix.mu0 = table1_mu0;
-  c.solver.method = SolverConfig::Method::newton;
-  c.solver.force_tolerance = 1e-8;
-  return c;
+  return two_fibre_scene(name, table2_sheet_geometry(size), 0.206, model);
+}
+
+/// Edge counts of a mesh's matrix surface, counted from its triangles alone (independent of the
+/// mesh's own edge list).
+struct SurfaceCounts {
+  int n_edges = 0;          ///< distinct triangle edges
+  int n_boundary_edges = 0; ///< edges of exactly one triangle
+  int max_edge_use = 0;     ///< largest number of triangles sharing an edge (2 on a manifold)
+};
+
+/// Counts the edges of m's triangles (SurfaceCounts).
+inline SurfaceCounts surface_counts(const WallMesh& m) {
+  std::map<std::pair<int, int>, int> use;
+  for (const auto& t : m.topology.triangles)
+    for (int k = 0; k < 3; ++k) {
+      const int a = t[k], b = t[(k + 1) % 3];
+      ++use[{std::min(a, b), std::max(a, b)}];
+    }
+  SurfaceCounts s;
+  s.n_edges = static_cast<int>(use.size());
+  for (const auto& [e, n] : use) {
+    s.max_edge_use = std::max(s.max_edge_use, n);
+    s.n_boundary_edges += n == 1;
+  }
+  return s;
 }
 
 } // namespace mesowall::dpd::test

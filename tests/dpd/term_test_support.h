@@ -303,6 +303,22 @@ inline double virial_error(const ForceTerm& term, const Positions& x) {
   return (v - ref).cwiseAbs().maxCoeff() / std::max(ref.cwiseAbs().maxCoeff(), 1e-300);
 }
 
+/// Unit weights on the reference particles of the interior window of a flat lattice whose
+/// reference lies in x, y >= 0: 0.3 max < x < 0.7 max and the same in y (0 elsewhere); n_window
+/// receives their number. For virial (Cauchy-Born) stresses away from the free edges.
+inline Eigen::VectorXd interior_window(const WallMesh& m, int& n_window) {
+  const double xmax = m.X0.row(0).maxCoeff(), ymax = m.X0.row(1).maxCoeff();
+  Eigen::VectorXd w = Eigen::VectorXd::Zero(m.X0.cols());
+  n_window = 0;
+  for (Eigen::Index i = 0; i < m.X0.cols(); ++i)
+    if (m.X0(0, i) > 0.3 * xmax && m.X0(0, i) < 0.7 * xmax && m.X0(1, i) > 0.3 * ymax &&
+        m.X0(1, i) < 0.7 * ymax) {
+      w[i] = 1.0;
+      ++n_window;
+    }
+  return w;
+}
+
 /// Largest eigenvalue of each particle's 3x3 diagonal Hessian block (for stiffness bounds).
 inline double max_diagonal_block_eigenvalue(const Eigen::MatrixXd& h) {
   double m = 0.0;

@@ -197,23 +197,14 @@ TEST(MeshSheet, BindingsReproduceFibrePositions) {
 TEST(MeshSheet, TopologyIsADisc) {
   const GeometryConfig g = table2_sheet_geometry();
   const WallMesh m = make_sheet(g, fibres(40, 0.204));
-  std::map<std::pair<int, int>, int> use;
-  for (const auto& t : m.topology.triangles)
-    for (int k = 0; k < 3; ++k) {
-      const int a = t[k], b = t[(k + 1) % 3];
-      ++use[{std::min(a, b), std::max(a, b)}];
-    }
-  int boundary = 0;
-  for (const auto& [e, n] : use) {
-    EXPECT_LE(n, 2);
-    boundary += n == 1;
-  }
-  EXPECT_EQ(use.size(), m.topology.matrix_edges.size());
-  const int V = m.n_matrix_particles(), E = static_cast<int>(use.size());
+  const test::SurfaceCounts s = test::surface_counts(m);
+  EXPECT_LE(s.max_edge_use, 2);
+  EXPECT_EQ(s.n_edges, static_cast<int>(m.topology.matrix_edges.size()));
+  const int V = m.n_matrix_particles(), E = s.n_edges;
   const int F = static_cast<int>(m.topology.triangles.size());
   EXPECT_EQ(V - E + F, 1); // Euler characteristic of a disc
   // Boundary: 2 x 56 vertical segments, and the top/bottom rows (51 points: 50 segments).
-  EXPECT_EQ(boundary, 2 * 56 + 2 * 50);
+  EXPECT_EQ(s.n_boundary_edges, 2 * 56 + 2 * 50);
   // Every particle is in a triangle (matrix) or bound (fibre).
   std::vector<int> seen(m.X0.cols(), 0);
   for (const auto& t : m.topology.triangles)

@@ -257,22 +257,13 @@ TEST(MeshTube, EndGroupsHoldTheEndRingsAndFibreEndRows) {
 TEST(MeshTube, TopologyIsAnOpenCylinder) {
   const GeometryConfig g = table1_tube();
   const WallMesh m = make_tube(g, fibres(50, 0.0));
-  std::map<std::pair<int, int>, int> use;
-  for (const auto& t : m.topology.triangles)
-    for (int k = 0; k < 3; ++k) {
-      const int a = t[k], b = t[(k + 1) % 3];
-      ++use[{std::min(a, b), std::max(a, b)}];
-    }
-  int boundary = 0;
-  for (const auto& [e, n] : use) {
-    EXPECT_LE(n, 2);
-    boundary += n == 1;
-  }
-  EXPECT_EQ(use.size(), m.topology.matrix_edges.size());
-  const int V = m.n_matrix_particles(), E = static_cast<int>(use.size());
+  const test::SurfaceCounts s = test::surface_counts(m);
+  EXPECT_LE(s.max_edge_use, 2);
+  EXPECT_EQ(s.n_edges, static_cast<int>(m.topology.matrix_edges.size()));
+  const int V = m.n_matrix_particles(), E = s.n_edges;
   const int F = static_cast<int>(m.topology.triangles.size());
   EXPECT_EQ(V - E + F, 0);     // annulus
-  EXPECT_EQ(boundary, 2 * 20); // two end rings of 20 edges
+  EXPECT_EQ(s.n_boundary_edges, 2 * 20); // two end rings of 20 edges
   // Reference thickness everywhere.
   EXPECT_EQ(m.h0.size(), m.X0.cols());
   EXPECT_EQ(m.triangle_h0.size(), F);

@@ -148,15 +148,8 @@ TEST(TermNeoHookean, VirialMembraneStressIsIncompressibleNeoHookeanAtFiniteStret
   const double a = 0.3;
   WallMesh m = make_lattice(20, 20, a, h0);
   NeoHookeanMatrix term(m, mu0);
-  const double xmax = m.X0.row(0).maxCoeff(), ymax = m.X0.row(1).maxCoeff();
-  Eigen::VectorXd w = Eigen::VectorXd::Zero(m.X0.cols());
   int n_w = 0;
-  for (Eigen::Index i = 0; i < m.X0.cols(); ++i)
-    if (m.X0(0, i) > 0.3 * xmax && m.X0(0, i) < 0.7 * xmax && m.X0(1, i) > 0.3 * ymax &&
-        m.X0(1, i) < 0.7 * ymax) {
-      w[i] = 1.0;
-      ++n_w;
-    }
+  const Eigen::VectorXd w = interior_window(m, n_w);
   for (double l1 : {0.7, 1.0, 1.5})
     for (double l2 : {0.8, 1.3, 2.0}) {
       const Positions x = Eigen::Vector3d(l1, l2, 1.0).asDiagonal() * m.X0;

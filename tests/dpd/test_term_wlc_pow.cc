@@ -44,15 +44,8 @@ Eigen::Matrix2d window_stress(const WallMesh& m, const std::vector<const ForceTe
   Eigen::Matrix3d f = Eigen::Matrix3d::Identity();
   f.topLeftCorner<2, 2>() = f2;
   const Positions x = f * m.X0;
-  const double xmax = m.X0.row(0).maxCoeff(), ymax = m.X0.row(1).maxCoeff();
-  Eigen::VectorXd w = Eigen::VectorXd::Zero(m.X0.cols());
   int n_w = 0;
-  for (Eigen::Index i = 0; i < m.X0.cols(); ++i)
-    if (m.X0(0, i) > 0.3 * xmax && m.X0(0, i) < 0.7 * xmax && m.X0(1, i) > 0.3 * ymax &&
-        m.X0(1, i) < 0.7 * ymax) {
-      w[i] = 1.0;
-      ++n_w;
-    }
+  const Eigen::VectorXd w = interior_window(m, n_w);
   Eigen::Matrix3d v = Eigen::Matrix3d::Zero();
   for (const auto* t : terms)
     t->add_virial(x, w, v);

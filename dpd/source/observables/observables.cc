@@ -7,6 +7,35 @@
 
 namespace mesowall::dpd {
 
+namespace {
+
+/// Reference bounding box in x and y of the matrix particles of a sheet.
+struct MatrixBox {
+  double x_lo = 1e300, x_hi = -1e300, y_lo = 1e300, y_hi = -1e300;
+};
+
+MatrixBox matrix_box(const WallMesh& mesh) {
+  MatrixBox b;
+  for (Eigen::Index i = 0; i < mesh.X0.cols(); ++i)
+    if (mesh.kind[static_cast<std::size_t>(i)] == ParticleKind::matrix) {
+      b.x_lo = std::min(b.x_lo, mesh.X0(0, i));
+      b.x_hi = std::max(b.x_hi, mesh.X0(0, i));
+      b.y_lo = std::min(b.y_lo, mesh.X0(1, i));
+      b.y_hi = std::max(b.y_hi, mesh.X0(1, i));
+    }
+  return b;
+}
+
+/// Mean of coordinate c over the particles g at x.
+double mean_coordinate(const std::vector<int>& g, const Positions& x, int c) {
+  double s = 0.0;
+  for (int i : g)
+    s += x(c, i);
+  return s / static_cast<double>(g.size());
+}
+
+} // namespace
+
 TubeRegions tube_regions(const WallMesh& mesh) {
   TubeRegions r;
   const Eigen::Index n = mesh.X0.cols();
@@ -121,14 +150,7 @@ SheetRegions sheet_regions(const WallMesh& mesh) {
       throw std::runtime_error(std::string("sheet_regions: mesh has no group '") + name + "'");
     return it->second;
   };
-  double x_lo = 1e300, x_hi = -1e300, y_lo = 1e300, y_hi = -1e300;
-  for (Eigen::Index i = 0; i < mesh.X0.cols(); ++i)
-    if (mesh.kind[static_cast<std::size_t>(i)] == ParticleKind::matrix) {
-      x_lo = std::min(x_lo, mesh.X0(0, i));
-      x_hi = std::max(x_hi, mesh.X0(0, i));
-      y_lo = std::min(y_lo, mesh.X0(1, i));
-      y_hi = std::max(y_hi, mesh.X0(1, i));
-    }
+  const auto [x_lo, x_hi, y_lo, y_hi] = matrix_box(mesh);
   const double yc = 0.5 * (y_lo + y_hi), xc = 0.5 * (x_lo + x_hi);
   const double qy = 0.25 * (y_hi - y_lo) * (1 + 1e-9), qx = 0.25 * (x_hi - x_lo) * (1 + 1e-9);
   auto middle = [&](const std::vector<int>& g, int along, double c, double q) {
@@ -145,37 +167,19 @@ SheetRegions sheet_regions(const WallMesh& mesh) {
   r.x_max = middle(group("x_max"), 1, yc, qy);
   r.y_min = middle(group("y_min"), 0, xc, qx);
   r.y_max = middle(group("y_max"), 0, xc, qx);
-  auto mean = [](const std::vector<int>& g, const Positions& x, int c) {
-    double s = 0.0;
-    for (int i : g)
-      s += x(c, i);
-    return s / static_cast<double>(g.size());
-  };
-  r.width0 = mean(r.x_max, mesh.X0, 0) - mean(r.x_min, mesh.X0, 0);
-  r.length0 = mean(r.y_max, mesh.X0, 1) - mean(r.y_min, mesh.X0, 1);
+  r.width0 = mean_coordinate(r.x_max, mesh.X0, 0) - mean_coordinate(r.x_min, mesh.X0, 0);
+  r.length0 = mean_coordinate(r.y_max, mesh.X0, 1) - mean_coordinate(r.y_min, mesh.X0, 1);
   return r;
 }
 
 SheetObservables measure_sheet(const SheetRegions& regions, const WallMesh& mesh,
                                const Positions& x, const Eigen::VectorXd& thickness) {
   SheetObservables o;
-  auto mean = [&](const std::vector<int>& g, int c) {
-    double s = 0.0;
-    for (int i : g)
-      s += x(c, i);
-    return s / static_cast<double>(g.size());
-  };
+  auto mean = [&](const std::vector<int>& g, int c) { return mean_coordinate(g, x, c); };
   o.lambda_x = (mean(regions.x_max, 0) - mean(regions.x_min, 0)) / regions.width0;
   o.lambda_y = (mean(regions.y_max, 1) - mean(regions.y_min, 1)) / regions.length0;
   // Thickness: matrix particles of the central region (half the width and half the length).
-  double x_lo = 1e300, x_hi = -1e300, y_lo = 1e300, y_hi = -1e300;
-  for (Eigen::Index i = 0; i < mesh.X0.cols(); ++i)
-    if (mesh.kind[static_cast<std::size_t>(i)] == ParticleKind::matrix) {
-      x_lo = std::min(x_lo, mesh.X0(0, i));
-      x_hi = std::max(x_hi, mesh.X0(0, i));
-      y_lo = std::min(y_lo, mesh.X0(1, i));
-      y_hi = std::max(y_hi, mesh.X0(1, i));
-    }
+  const auto [x_lo, x_hi, y_lo, y_hi] = matrix_box(mesh);
   const double xc = 0.5 * (x_lo + x_hi), yc = 0.5 * (y_lo + y_hi);
   double hs = 0.0;
   int nh = 0;

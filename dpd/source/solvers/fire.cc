@@ -29,13 +29,7 @@ SolveReport FireSolver::solve(Scene& scene, const Constraints& constraints) {
   double scale = load_scale(scene, constraints);
   Residual res = measure_residual(scene, constraints, scale);
   const double initial = res.relative;
-  auto fill = [&](int it) {
-    report.iterations = it;
-    report.residual = res.relative;
-    report.max_force = res.max_free_force;
-    report.load_scale = res.load_scale;
-    report.energy = energy;
-  };
+  auto fill = [&](int it) { report.record(it, res, energy); };
   fill(0);
   if (!res.finite || !std::isfinite(energy)) {
     report.failure = "iteration 0: " + diagnose(scene, p.x, &constraints).str();

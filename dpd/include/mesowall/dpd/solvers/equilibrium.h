@@ -24,6 +24,16 @@ struct SolveReport {
   int n_factorizations = 0;                                     ///< Newton only
   int n_linear_iterations = 0; ///< Newton only: GMRES iterations (non-symmetric tangent)
   std::string failure; ///< why it did not converge (iteration, term, particle)
+
+  /// Records the state after iteration `it`: its residual (relative, max free force, load scale)
+  /// and energy.
+  void record(int it, const Residual& r, double e) {
+    iterations = it;
+    residual = r.relative;
+    max_force = r.max_free_force;
+    load_scale = r.load_scale;
+    energy = e;
+  }
 };
 
 /// Options shared by the solvers.
