@@ -114,3 +114,13 @@ def save(fig, path_no_ext):
     fig.savefig(path_no_ext + ".svg", bbox_inches="tight")
     plt.close(fig)
     return path_no_ext + ".png"
+
+
+def finish_error_plot(fig, ax, csv_path, title=None):
+    """Common end of the log-log error plots of one CSV: y label, grid, legend, title (default:
+    the CSV's name), PNG + SVG beside the CSV; returns the PNG's path."""
+    ax.set_ylabel("max relative error")
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=7)
+    ax.set_title(title or os.path.splitext(os.path.basename(csv_path))[0], fontsize=9)
+    return save(fig, os.path.splitext(csv_path)[0])

@@ -50,11 +50,7 @@ def plot_convergence(path, title=None):
         if math.isfinite(p):
             ax.loglog(n, [C * x ** p for x in h], color="gray", linewidth=0.7, linestyle="--")
     ax.set_xlabel(ncol.replace("n_", "number of ").replace("_", " "))
-    ax.set_ylabel("max relative error")
-    ax.grid(alpha=0.3, which="both")
-    ax.legend(fontsize=7)
-    ax.set_title(title or os.path.splitext(os.path.basename(path))[0], fontsize=9)
-    return mp.save(fig, os.path.splitext(path)[0])
+    return mp.finish_error_plot(fig, ax, path, title)
 
 
 def main(argv):

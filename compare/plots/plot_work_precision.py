@@ -43,11 +43,7 @@ def plot_work_precision(path, title=None):
             txt = f"{data['parameter'][k]}={v:g}" if isinstance(v, float) else str(v)
             ax.annotate(txt, (x, y), fontsize=5, xytext=(3, 3), textcoords="offset points")
     ax.set_xlabel("CPU time = idle-core wall time (s)" if tcol == "cpu_s" else "wall time (s)")
-    ax.set_ylabel("max relative error")
-    ax.grid(alpha=0.3, which="both")
-    ax.legend(fontsize=7)
-    ax.set_title(title or os.path.splitext(os.path.basename(path))[0], fontsize=9)
-    return mp.save(fig, os.path.splitext(path)[0])
+    return mp.finish_error_plot(fig, ax, path, title)
 
 
 def main(argv):
