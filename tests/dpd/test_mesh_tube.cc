@@ -262,7 +262,7 @@ TEST(MeshTube, TopologyIsAnOpenCylinder) {
   EXPECT_EQ(s.n_edges, static_cast<int>(m.topology.matrix_edges.size()));
   const int V = m.n_matrix_particles(), E = s.n_edges;
   const int F = static_cast<int>(m.topology.triangles.size());
-  EXPECT_EQ(V - E + F, 0);     // annulus
+  EXPECT_EQ(V - E + F, 0);               // annulus
   EXPECT_EQ(s.n_boundary_edges, 2 * 20); // two end rings of 20 edges
   // Reference thickness everywhere.
   EXPECT_EQ(m.h0.size(), m.X0.cols());

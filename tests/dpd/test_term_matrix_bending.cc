@@ -2,8 +2,8 @@
 /// hinge energy, stress-free reference and rigid-motion invariance, exact chord angles and the
 /// plate's cylindrical bending energy D/(2R^2), force = -grad U (FD), Hessian = -d f/dx (FD), third law, check(),
 /// and that a scene has the term only when its stiffness is positive.
-#include "term_test_support.h"
 #include "scene_test_support.h"
+#include "term_test_support.h"
 
 #include <mesowall/dpd/scene_builder.h>
 #include <mesowall/dpd/terms/matrix_bending.h>

@@ -7,6 +7,28 @@
 
 namespace mesowall::dpd {
 
+namespace {
+
+/// Calls f(b, i, j, d, l) for every intact bond b = (i, j) with d = x_j - x_i and l = |d| > 0
+/// (coincident particles are skipped: the direction is undefined and the energy k L^2/2 has no
+/// gradient there).
+template <class F>
+void for_each_stretched_bond(const std::vector<Bond>& bonds,
+                             const std::vector<std::uint8_t>& intact, const Positions& x, F&& f) {
+  for (std::size_t b = 0; b < bonds.size(); ++b) {
+    if (!intact[b])
+      continue;
+    const int i = bonds[b][0], j = bonds[b][1];
+    const Eigen::Vector3d d = x.col(j) - x.col(i);
+    const double l = d.norm();
+    if (l <= 0.0)
+      continue;
+    f(b, i, j, d, l);
+  }
+}
+
+} // namespace
+
 LayerBonds::LayerBonds(std::vector<Bond> bonds, std::vector<double> rest_length,
                        std::vector<double> k, std::vector<double> l_crit)
     : bonds_(std::move(bonds))
@@ -46,19 +68,13 @@ double LayerBonds::energy(const Positions& x) const {
 }
 
 void LayerBonds::add_forces(const Positions& x, Positions& f) const {
-  for (std::size_t b = 0; b < bonds_.size(); ++b) {
-    if (!intact_[b])
-      continue;
-    const int i = bonds_[b][0], j = bonds_[b][1];
-    const Eigen::Vector3d d = x.col(j) - x.col(i);
-    const double l = d.norm();
-    if (l <= 0.0)
-      continue; // coincident particles: direction undefined, energy k L^2/2 has no gradient
-    // f_j = -k (l - L) d/l, f_i = -f_j
-    const Eigen::Vector3d fj = (-k_[b] * (l - rest_[b]) / l) * d;
-    f.col(j) += fj;
-    f.col(i) -= fj;
-  }
+  for_each_stretched_bond(bonds_, intact_, x,
+                          [&](std::size_t b, int i, int j, const Eigen::Vector3d& d, double l) {
+                            // f_j = -k (l - L) d/l, f_i = -f_j
+                            const Eigen::Vector3d fj = (-k_[b] * (l - rest_[b]) / l) * d;
+                            f.col(j) += fj;
+                            f.col(i) -= fj;
+                          });
 }
 
 double LayerBonds::stiffness_bound(const Positions& x) const {
@@ -85,44 +101,33 @@ double LayerBonds::stiffness_bound(const Positions& x) const {
 
 void LayerBonds::add_hessian(const Positions& x, Triplets& hessian) const {
   // H_jj = k e e^T + k (1 - L/l)(I - e e^T); H_ii = H_jj; H_ij = H_ji = -H_jj.
-  for (std::size_t b = 0; b < bonds_.size(); ++b) {
-    if (!intact_[b])
-      continue;
-    const int i = bonds_[b][0], j = bonds_[b][1];
-    const Eigen::Vector3d d = x.col(j) - x.col(i);
-    const double l = d.norm();
-    if (l <= 0.0)
-      continue;
-    const Eigen::Vector3d e = d / l;
-    const Eigen::Matrix3d P = e * e.transpose();
-    const Eigen::Matrix3d K =
-        k_[b] * P + k_[b] * (1.0 - rest_[b] / l) * (Eigen::Matrix3d::Identity() - P);
-    for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 3; ++c) {
-        const double v = K(r, c);
-        hessian.emplace_back(3 * i + r, 3 * i + c, v);
-        hessian.emplace_back(3 * j + r, 3 * j + c, v);
-        hessian.emplace_back(3 * i + r, 3 * j + c, -v);
-        hessian.emplace_back(3 * j + r, 3 * i + c, -v);
-      }
-  }
+  for_each_stretched_bond(
+      bonds_, intact_, x, [&](std::size_t b, int i, int j, const Eigen::Vector3d& d, double l) {
+        const Eigen::Vector3d e = d / l;
+        const Eigen::Matrix3d P = e * e.transpose();
+        const Eigen::Matrix3d K =
+            k_[b] * P + k_[b] * (1.0 - rest_[b] / l) * (Eigen::Matrix3d::Identity() - P);
+        for (int r = 0; r < 3; ++r)
+          for (int c = 0; c < 3; ++c) {
+            const double v = K(r, c);
+            hessian.emplace_back(3 * i + r, 3 * i + c, v);
+            hessian.emplace_back(3 * j + r, 3 * j + c, v);
+            hessian.emplace_back(3 * i + r, 3 * j + c, -v);
+            hessian.emplace_back(3 * j + r, 3 * i + c, -v);
+          }
+      });
 }
 
 void LayerBonds::add_virial(const Positions& x, const Eigen::VectorXd& weight,
                             Eigen::Matrix3d& virial) const {
-  for (std::size_t b = 0; b < bonds_.size(); ++b) {
-    if (!intact_[b])
-      continue;
-    const int i = bonds_[b][0], j = bonds_[b][1];
-    const Eigen::Vector3d d = x.col(j) - x.col(i);
-    const double l = d.norm();
-    if (l <= 0.0)
-      continue;
-    const Eigen::Vector3d fj = (-k_[b] * (l - rest_[b]) / l) * d;
-    // sum_{i in e} (x_i - c) (x) f_i = (d/2) (x) f_j + (-d/2) (x) (-f_j) = d (x) f_j
-    const double w = 0.5 * (weight[i] + weight[j]);
-    virial += w * d * fj.transpose();
-  }
+  for_each_stretched_bond(bonds_, intact_, x,
+                          [&](std::size_t b, int i, int j, const Eigen::Vector3d& d, double l) {
+                            const Eigen::Vector3d fj = (-k_[b] * (l - rest_[b]) / l) * d;
+                            // sum_{i in e} (x_i - c) (x) f_i = (d/2) (x) f_j + (-d/2) (x) (-f_j) =
+                            // d (x) f_j
+                            const double w = 0.5 * (weight[i] + weight[j]);
+                            virial += w * d * fj.transpose();
+                          });
 }
 
 std::optional<std::string> LayerBonds::check(const Positions& x) const {
