@@ -7,6 +7,8 @@
 #include <mesowall/dpd/force_term.h>
 #include <mesowall/dpd/wall_mesh.h>
 
+#include <gtest/gtest.h>
+
 #include <Eigen/Dense>
 #include <Eigen/SparseCore>
 
@@ -14,6 +16,7 @@
 #include <cmath>
 #include <map>
 #include <random>
+#include <string>
 #include <vector>
 
 namespace mesowall::dpd::test {
@@ -300,6 +303,22 @@ inline double virial_error(const ForceTerm& term, const Positions& x) {
   return (v - ref).cwiseAbs().maxCoeff() / std::max(ref.cwiseAbs().maxCoeff(), 1e-300);
 }
 
+/// Unit weights on the reference particles of the interior window of a flat lattice whose
+/// reference lies in x, y >= 0: 0.3 max < x < 0.7 max and the same in y (0 elsewhere); n_window
+/// receives their number. For virial (Cauchy-Born) stresses away from the free edges.
+inline Eigen::VectorXd interior_window(const WallMesh& m, int& n_window) {
+  const double xmax = m.X0.row(0).maxCoeff(), ymax = m.X0.row(1).maxCoeff();
+  Eigen::VectorXd w = Eigen::VectorXd::Zero(m.X0.cols());
+  n_window = 0;
+  for (Eigen::Index i = 0; i < m.X0.cols(); ++i)
+    if (m.X0(0, i) > 0.3 * xmax && m.X0(0, i) < 0.7 * xmax && m.X0(1, i) > 0.3 * ymax &&
+        m.X0(1, i) < 0.7 * ymax) {
+      w[i] = 1.0;
+      ++n_window;
+    }
+  return w;
+}
+
 /// Largest eigenvalue of each particle's 3x3 diagonal Hessian block (for stiffness bounds).
 inline double max_diagonal_block_eigenvalue(const Eigen::MatrixXd& h) {
   double m = 0.0;
@@ -308,6 +327,40 @@ inline double max_diagonal_block_eigenvalue(const Eigen::MatrixXd& h) {
     m = std::max(m, es.eigenvalues().cwiseAbs().maxCoeff());
   }
   return m;
+}
+
+/// Finite-difference steps and tolerances of expect_consistent_term() (relative measures of
+/// force_gradient_error, hessian_error, net_force_torque and virial_error above).
+struct TermChecks {
+  double force_step = 1e-6;   ///< FD step of the energy gradient
+  double hessian_step = 1e-6; ///< FD step of the force Jacobian
+  double force = 1e-6;        ///< f against -grad U
+  double hessian = 1e-6;      ///< H against -d f / d x
+  double asymmetry = 1e-12;   ///< H - H^T
+  double net_force = 1e-13;   ///< |sum f|
+  double net_torque = 1e-13;  ///< |sum x x f|
+  double virial = 1e-12;      ///< add_virial against sum x (x) f
+  double bound_slack = 0.0;   ///< stiffness_bound (1 + slack) >= largest diagonal-block eigenvalue
+};
+
+/// The consistency checks of a conservative term with a Hessian at x: force = -grad U (FD),
+/// Hessian = -d f / d x (FD) and symmetric, Newton's third law (zero net force and torque), the
+/// virial, and the stiffness bound above every particle's diagonal Hessian block. `what` labels
+/// a failure.
+inline void expect_consistent_term(const ForceTerm& term, const Positions& x, const TermChecks& c,
+                                   const std::string& what = {}) {
+  EXPECT_LT(force_gradient_error(term, x, c.force_step), c.force) << what;
+  double asym = 1.0;
+  EXPECT_LT(hessian_error(term, x, c.hessian_step, &asym), c.hessian) << what;
+  EXPECT_LT(asym, c.asymmetry) << what;
+  double fr, tr;
+  net_force_torque(term, x, fr, tr);
+  EXPECT_LT(fr, c.net_force) << what;
+  EXPECT_LT(tr, c.net_torque) << what;
+  EXPECT_LT(virial_error(term, x), c.virial) << what;
+  EXPECT_GE(term.stiffness_bound(x) * (1.0 + c.bound_slack),
+            max_diagonal_block_eigenvalue(dense_hessian(term, x)))
+      << what;
 }
 
 } // namespace mesowall::dpd::test
