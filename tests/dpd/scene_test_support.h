@@ -5,6 +5,7 @@
 /// repeating them. Only inputs (geometry, material, solver tolerance); each test adds its load path
 /// and what it varies. Plus edge counts of a generated surface for the mesh topology tests.
 
+#include <mesowall/dpd/scene.h>
 #include <mesowall/dpd/scene_config.h>
 #include <mesowall/dpd/wall_mesh.h>
 
@@ -107,6 +108,22 @@ inline SurfaceCounts surface_counts(const WallMesh& m) {
     s.n_boundary_edges += n == 1;
   }
   return s;
+}
+
+/// The table-1 tube geometry with the matrix only (no fibres) and one unloaded step: the
+/// smallest config on which a scene decides whether to hold an optional matrix term.
+inline SceneConfig matrix_only_table1_tube() {
+  SceneConfig c;
+  c.geometry = table1_tube_geometry();
+  c.fibres.layout = FibreConfig::Layout::none;
+  c.load_path.push_back(LoadStep{});
+  return c;
+}
+
+/// True if the scene holds a term of this name.
+inline bool has_term(const Scene& scene, const std::string& name) {
+  return std::any_of(scene.terms.begin(), scene.terms.end(),
+                     [&](const auto& t) { return t->name() == name; });
 }
 
 } // namespace mesowall::dpd::test

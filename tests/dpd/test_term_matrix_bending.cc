@@ -179,17 +179,8 @@ TEST(TermMatrixBending, CheckNamesTheHingeOfADegenerateTriangle) {
 }
 
 TEST(TermMatrixBending, SceneHasTheTermOnlyWithPositiveStiffness) {
-  SceneConfig c;
-  c.geometry = test::table1_tube_geometry();
-  c.fibres.layout = FibreConfig::Layout::none;
-  c.load_path.push_back(LoadStep{});
-  auto has = [](const Scene& s) {
-    for (const auto& t : s.terms)
-      if (t->name() == "matrix_bending")
-        return true;
-    return false;
-  };
-  EXPECT_FALSE(has(build_scene(c)));
+  SceneConfig c = test::matrix_only_table1_tube();
+  EXPECT_FALSE(test::has_term(build_scene(c), "matrix_bending"));
   c.matrix.bending_stiffness = 0.01;
-  EXPECT_TRUE(has(build_scene(c)));
+  EXPECT_TRUE(test::has_term(build_scene(c), "matrix_bending"));
 }

@@ -4,6 +4,7 @@
 /// twist of the table-1 tube mesh (where the hinge bending term is not zero); a ring corrugation
 /// and a single node out of the surface cost energy (quadratic in the amplitude); force = -grad U
 /// (FD), Hessian = -d f/dx (FD), stiffness bound, third law, orientation check, scene selection.
+#include "scene_test_support.h"
 #include "term_test_support.h"
 
 #include <mesowall/dpd/mesh/tube.h>
@@ -25,15 +26,7 @@ constexpr double D = 0.37; // mN mm, arbitrary
 
 /// The table-1 matrix mesh (20 particles per ring, 13 staggered rings, R = 4.745 mm).
 WallMesh table1_tube() {
-  GeometryConfig g;
-  g.kind = GeometryConfig::Kind::tube;
-  g.radius = 4.745;
-  g.thickness = h0;
-  g.l0 = 1.485;
-  g.length = 15.4917;
-  FibreConfig f;
-  f.layout = FibreConfig::Layout::none;
-  return make_tube(g, f);
+  return make_tube(table1_tube_geometry(), fibres(30.0, 0.0, FibreConfig::Layout::none));
 }
 
 /// x = diag(lt, lt, lz) X0 followed by a twist of `twist` rad per mm about the z axis.
@@ -184,21 +177,8 @@ TEST(TermMatrixCurvatureDifference, RejectsInconsistentOrientationAndNegativeSti
 }
 
 TEST(TermMatrixCurvatureDifference, SceneHasTheTermOnlyWithPositiveStiffness) {
-  SceneConfig c;
-  c.geometry.kind = GeometryConfig::Kind::tube;
-  c.geometry.radius = 4.745;
-  c.geometry.thickness = 0.43;
-  c.geometry.l0 = 1.485;
-  c.geometry.length = 15.43;
-  c.fibres.layout = FibreConfig::Layout::none;
-  c.load_path.push_back(LoadStep{});
-  auto has = [](const Scene& s) {
-    for (const auto& t : s.terms)
-      if (t->name() == "matrix_curvature_difference")
-        return true;
-    return false;
-  };
-  EXPECT_FALSE(has(build_scene(c)));
+  SceneConfig c = test::matrix_only_table1_tube();
+  EXPECT_FALSE(test::has_term(build_scene(c), "matrix_curvature_difference"));
   c.matrix.curvature_difference_stiffness = 0.01;
-  EXPECT_TRUE(has(build_scene(c)));
+  EXPECT_TRUE(test::has_term(build_scene(c), "matrix_curvature_difference"));
 }
