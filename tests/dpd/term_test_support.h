@@ -345,8 +345,8 @@ struct TermChecks {
 
 /// The consistency checks of a conservative term with a Hessian at x: force = -grad U (FD),
 /// Hessian = -d f / d x (FD) and symmetric, Newton's third law (zero net force and torque), the
-/// virial, and the stiffness bound above every particle's diagonal Hessian block. `what` labels
-/// a failure.
+/// virial (for terms that have one), and the stiffness bound above every particle's diagonal
+/// Hessian block. `what` labels a failure.
 inline void expect_consistent_term(const ForceTerm& term, const Positions& x, const TermChecks& c,
                                    const std::string& what = {}) {
   EXPECT_LT(force_gradient_error(term, x, c.force_step), c.force) << what;
@@ -357,10 +357,30 @@ inline void expect_consistent_term(const ForceTerm& term, const Positions& x, co
   net_force_torque(term, x, fr, tr);
   EXPECT_LT(fr, c.net_force) << what;
   EXPECT_LT(tr, c.net_torque) << what;
-  EXPECT_LT(virial_error(term, x), c.virial) << what;
+  if (term.has_virial())
+    EXPECT_LT(virial_error(term, x), c.virial) << what;
   EXPECT_GE(term.stiffness_bound(x) * (1.0 + c.bound_slack),
             max_diagonal_block_eigenvalue(dense_hessian(term, x)))
       << what;
+}
+
+/// expect_consistent_term() for a term on the matrix surface (constructed as Term(mesh, D)), on
+/// randomly perturbed configurations of an irregular flat lattice and of a prism tube.
+template <class Term>
+void expect_consistent_surface_term(double D) {
+  TermChecks c;
+  c.force_step = 1e-5;
+  WallMesh m = make_lattice(6, 5, 1.0, 0.43);
+  perturb_reference(m, 0.15, 3);
+  const Term lattice(m, D);
+  for (unsigned seed : {1u, 2u, 3u})
+    expect_consistent_term(lattice, perturbed(1.2 * m.X0, 0.2, seed), c,
+                           "lattice seed " + std::to_string(seed));
+  const WallMesh t = make_prism_tube(7, 5, 1.5, 0.9, 0.43);
+  const Term tube(t, D);
+  for (unsigned seed : {4u, 5u, 21u})
+    expect_consistent_term(tube, perturbed(t.X0, 0.25, seed), c,
+                           "tube seed " + std::to_string(seed));
 }
 
 } // namespace mesowall::dpd::test

@@ -123,46 +123,8 @@ TEST(TermMatrixBending, FlatLatticeBentOntoCylinderStoresPlateEnergyDOver2RSquar
   }
 }
 
-TEST(TermMatrixBending, ForceIsMinusEnergyGradientOnPerturbedConfigurations) {
-  WallMesh m = make_lattice(6, 5, 1.0, h0);
-  perturb_reference(m, 0.15, 3);
-  MatrixBending lattice(m, D);
-  for (unsigned seed : {1u, 2u, 3u}) {
-    const Positions x = perturbed(1.2 * m.X0, 0.2, seed);
-    EXPECT_LT(force_gradient_error(lattice, x, 1e-5), 1e-6) << "lattice seed " << seed;
-  }
-  const WallMesh t = make_prism_tube(7, 4, 1.5, 0.9, h0);
-  MatrixBending tube(t, D);
-  for (unsigned seed : {4u, 5u}) {
-    const Positions x = perturbed(t.X0, 0.25, seed);
-    EXPECT_LT(force_gradient_error(tube, x, 1e-5), 1e-6) << "tube seed " << seed;
-  }
-}
-
-TEST(TermMatrixBending, HessianMatchesFiniteDifferenceOfForcesAndBoundsStiffness) {
-  WallMesh m = make_lattice(5, 4, 1.0, h0);
-  perturb_reference(m, 0.15, 5);
-  MatrixBending lattice(m, D);
-  const WallMesh t = make_prism_tube(6, 3, 1.5, 0.9, h0);
-  MatrixBending tube(t, D);
-  for (const auto* c : {&lattice, &tube}) {
-    const Positions& x0 = c == &lattice ? m.X0 : t.X0;
-    const Positions x = perturbed(x0, 0.2, 9);
-    double asym = 1.0;
-    EXPECT_LT(hessian_error(*c, x, 1e-6, &asym), 1e-6);
-    EXPECT_LT(asym, 1e-12);
-    EXPECT_GE(c->stiffness_bound(x), max_diagonal_block_eigenvalue(dense_hessian(*c, x)));
-  }
-}
-
-TEST(TermMatrixBending, NewtonThirdLawNoNetForceOrTorque) {
-  const WallMesh t = make_prism_tube(8, 4, 1.5, 0.9, h0);
-  MatrixBending term(t, D);
-  const Positions x = perturbed(t.X0, 0.3, 21);
-  double fr, tr;
-  net_force_torque(term, x, fr, tr);
-  EXPECT_LT(fr, 1e-13);
-  EXPECT_LT(tr, 1e-13);
+TEST(TermMatrixBending, ForceHessianThirdLawAndStiffnessBoundOnPerturbedConfigurations) {
+  expect_consistent_surface_term<MatrixBending>(D);
 }
 
 TEST(TermMatrixBending, CheckNamesTheHingeOfADegenerateTriangle) {
