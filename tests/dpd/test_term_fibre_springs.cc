@@ -6,6 +6,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
 using namespace mesowall::dpd;
 using namespace mesowall::dpd::test;
 
@@ -143,4 +147,53 @@ TEST(TermFibreSprings, ForceIsMinusEnergyGradientBeyondTheExponentCap) {
 TEST(TermFibreSprings, ThrowsOnLawCountMismatch) {
   WallMesh m = single_bond(0.2, 0.17, 0.5);
   EXPECT_THROW(FibreSprings(m, {}), std::runtime_error);
+}
+
+/// The force loop's exponential (inline, vectorized) is std::exp to round-off: 700 bonds (several
+/// blocks of the loop) with exponents s = k2 E^2 spread over [0, 300] (and a few beyond the cap,
+/// where the force continues as e^cap (1 + s - cap)), against eq. 2.11 in long double with
+/// expl. l0 = 1, so lambda^2 carries one rounding (relative eps); the tolerance is the
+/// propagation of that rounding through E = lambda^2 - 1 and exp(k2 E^2), plus a few ulp.
+TEST(TermFibreSprings, ManyBondsForcesMatchEq211InLongDoubleToRoundOff) {
+  const int n_b = 700;
+  const double k1 = 996.6, k2 = 524.6, d_f0 = 0.9, h0 = 0.43, cap = FibreSprings::exponent_cap();
+  WallMesh m;
+  m.X0.setZero(3, 2 * n_b);
+  for (int b = 0; b < n_b; ++b) {
+    m.X0(1, 2 * b) = m.X0(1, 2 * b + 1) = 3.0 * b; // parallel unit bonds along x
+    m.X0(0, 2 * b + 1) = 1.0;
+  }
+  m.kind.assign(2 * n_b, ParticleKind::fibre);
+  m.layer.assign(2 * n_b, 0);
+  m.h0 = Eigen::VectorXd::Constant(2 * n_b, h0);
+  m.triangle_h0.resize(0);
+  FibreFamily fam;
+  fam.name = "diagonal_plus";
+  for (int b = 0; b < n_b; ++b) {
+    fam.bonds.push_back({2 * b, 2 * b + 1});
+    fam.d_f0.push_back(d_f0);
+  }
+  m.topology.fibre_families.push_back(fam);
+  FibreSprings term(m, {FibreLaw{k1, k2}});
+  Positions x = m.X0;
+  const double e_max = std::sqrt(1.05 * cap / k2); // up to 5 % beyond the cap
+  for (int b = 0; b < n_b; ++b)
+    x(0, 2 * b + 1) = std::sqrt(1.0 + e_max * (b + 0.5) / n_b);
+  const Positions f = forces(term, x);
+  const long double eps = std::numeric_limits<double>::epsilon();
+  int n_beyond = 0;
+  for (int b = 0; b < n_b; ++b) {
+    const long double lam = x(0, 2 * b + 1);
+    const long double e = lam * lam - 1.0L, s = k2 * e * e;
+    const long double g1 = s <= cap ? expl(s) : expl(static_cast<long double>(cap)) * (1 + s - cap);
+    // phi'(l) = 2 k1 V0 lambda E g' / l0, V0 = d_f0 l0 h0; f_1 = -phi' (l = lambda, l0 = 1)
+    const long double ref = 2.0L * k1 * d_f0 * h0 * lam * e * g1;
+    const long double amp = 1.0L + (lam * lam / e) * (1.0L + 2.0L * std::min(s, (long double)cap));
+    const long double tol = 8.0L * eps * amp * ref;
+    EXPECT_NEAR(-f(0, 2 * b + 1), static_cast<double>(ref), static_cast<double>(tol))
+        << "bond " << b << ", s = " << static_cast<double>(s);
+    EXPECT_EQ(f(0, 2 * b), -f(0, 2 * b + 1));
+    n_beyond += s > cap;
+  }
+  EXPECT_GT(n_beyond, 5); // the continuation beyond the cap is exercised
 }
