@@ -85,33 +85,55 @@ double AreaConstraint::energy(const Positions& x) const {
 
 void AreaConstraint::add_forces(const Positions& xm, Positions& fm) const {
   // f_k = -dU/dA (n x e_k)/(2|n|), dU/dA = k_a h_t (A - A0)/A0 = c_t (A - A0), A = |n|/2:
-  // f_k = -c_t (1/4 - A0/(2|n|)) (n x e_k); raw arrays, one sqrt and one division per triangle.
+  // f_k = -c_t (1/4 - A0/(2|n|)) (n x e_k). In blocks of `block` triangles: (1) the normals;
+  // (2) the factors on contiguous arrays (the square root and the division vectorize: their
+  // latency per triangle dominated the one-pass loop); (3) the scatter, with the edge vectors
+  // recomputed from the positions. The same operations in the same order as one pass: the forces
+  // are bitwise those of the one-pass loop.
+  constexpr std::size_t block = 128;
+  alignas(64) double bnx[block], bny[block], bnz[block], bk[block];
   const double* x = xm.data();
   double* f = fm.data();
   const std::size_t n_t = tri_.size();
   const double* c = c_.data();
   const double* a0 = a0_.data();
-  for (std::size_t t = 0; t < n_t; ++t) {
-    const int i0 = 3 * tri_[t][0], i1 = 3 * tri_[t][1], i2 = 3 * tri_[t][2];
-    const double p0x = x[i0], p0y = x[i0 + 1], p0z = x[i0 + 2];
-    const double p1x = x[i1], p1y = x[i1 + 1], p1z = x[i1 + 2];
-    const double p2x = x[i2], p2y = x[i2 + 1], p2z = x[i2 + 2];
-    const double ax = p1x - p0x, ay = p1y - p0y, az = p1z - p0z;
-    const double bx = p2x - p0x, by = p2y - p0y, bz = p2z - p0z;
-    const double nx = ay * bz - az * by, ny = az * bx - ax * bz, nz = ax * by - ay * bx;
-    const double nn = std::sqrt(nx * nx + ny * ny + nz * nz);
-    const double k = -c[t] * (0.25 - 0.5 * a0[t] / nn);
-    // e_0 = p2 - p1, e_1 = p0 - p2 = -b, e_2 = p1 - p0 = a
-    const double ex = p2x - p1x, ey = p2y - p1y, ez = p2z - p1z;
-    f[i0] += k * (ny * ez - nz * ey);
-    f[i0 + 1] += k * (nz * ex - nx * ez);
-    f[i0 + 2] += k * (nx * ey - ny * ex);
-    f[i1] -= k * (ny * bz - nz * by);
-    f[i1 + 1] -= k * (nz * bx - nx * bz);
-    f[i1 + 2] -= k * (nx * by - ny * bx);
-    f[i2] += k * (ny * az - nz * ay);
-    f[i2 + 1] += k * (nz * ax - nx * az);
-    f[i2 + 2] += k * (nx * ay - ny * ax);
+  const std::array<int, 3>* tr = tri_.data();
+  for (std::size_t t0 = 0; t0 < n_t; t0 += block) {
+    const std::size_t nb = std::min(block, n_t - t0);
+    const std::array<int, 3>* tb = tr + t0;
+    for (std::size_t k = 0; k < nb; ++k) {
+      const int i0 = 3 * tb[k][0], i1 = 3 * tb[k][1], i2 = 3 * tb[k][2];
+      const double ax = x[i1] - x[i0], ay = x[i1 + 1] - x[i0 + 1], az = x[i1 + 2] - x[i0 + 2];
+      const double bx = x[i2] - x[i0], by = x[i2 + 1] - x[i0 + 1], bz = x[i2 + 2] - x[i0 + 2];
+      bnx[k] = ay * bz - az * by;
+      bny[k] = az * bx - ax * bz;
+      bnz[k] = ax * by - ay * bx;
+    }
+    const double *cb = c + t0, *a0b = a0 + t0;
+    for (std::size_t k = 0; k < nb; ++k) {
+      const double nn = std::sqrt(bnx[k] * bnx[k] + bny[k] * bny[k] + bnz[k] * bnz[k]);
+      bk[k] = -cb[k] * (0.25 - 0.5 * a0b[k] / nn);
+    }
+    for (std::size_t k = 0; k < nb; ++k) {
+      const int i0 = 3 * tb[k][0], i1 = 3 * tb[k][1], i2 = 3 * tb[k][2];
+      const double p0x = x[i0], p0y = x[i0 + 1], p0z = x[i0 + 2];
+      const double p1x = x[i1], p1y = x[i1 + 1], p1z = x[i1 + 2];
+      const double p2x = x[i2], p2y = x[i2 + 1], p2z = x[i2 + 2];
+      const double ax = p1x - p0x, ay = p1y - p0y, az = p1z - p0z;
+      const double bx = p2x - p0x, by = p2y - p0y, bz = p2z - p0z;
+      const double nx = bnx[k], ny = bny[k], nz = bnz[k], kk = bk[k];
+      // e_0 = p2 - p1, e_1 = p0 - p2 = -b, e_2 = p1 - p0 = a
+      const double ex = p2x - p1x, ey = p2y - p1y, ez = p2z - p1z;
+      f[i0] += kk * (ny * ez - nz * ey);
+      f[i0 + 1] += kk * (nz * ex - nx * ez);
+      f[i0 + 2] += kk * (nx * ey - ny * ex);
+      f[i1] -= kk * (ny * bz - nz * by);
+      f[i1 + 1] -= kk * (nz * bx - nx * bz);
+      f[i1 + 2] -= kk * (nx * by - ny * bx);
+      f[i2] += kk * (ny * az - nz * ay);
+      f[i2 + 1] += kk * (nz * ax - nx * az);
+      f[i2 + 2] += kk * (nx * ay - ny * ax);
+    }
   }
 }
 
