@@ -149,7 +149,7 @@ TEST(TermFibreSprings, ThrowsOnLawCountMismatch) {
   EXPECT_THROW(FibreSprings(m, {}), std::runtime_error);
 }
 
-/// The force loop's exponential (inline, vectorized) is std::exp to round-off: 700 bonds (several
+/// The force loop's exponential is e^s to round-off: 700 bonds (several
 /// blocks of the loop) with exponents s = k2 E^2 spread over [0, 300] (and a few beyond the cap,
 /// where the force continues as e^cap (1 + s - cap)), against eq. 2.11 in long double with
 /// expl. l0 = 1, so lambda^2 carries one rounding (relative eps); the tolerance is the

@@ -3,8 +3,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdint>
-#include <cstring>
 #include <sstream>
 #include <stdexcept>
 
@@ -27,45 +25,6 @@ inline double guarded_exp(double s, double& g1, double& g2) {
   g2 = ec;
   g1 = ec * (1.0 + d);
   return ec * (1.0 + d + 0.5 * d * d);
-}
-
-/// e^s for 0 <= s <= 710 (the fibre exponent s = k2 E^2 >= 0, capped at exponent_cap()), inline
-/// and branch free so that a loop over bonds vectorizes (glibc's vector exp needs -ffast-math).
-/// s = k ln2 + r, k = nearest integer of s/ln2 (the 1.5 2^52 shifter: its low mantissa bits are
-/// k), |r| <= ln2/2 with the two-part ln2 of fdlibm (k ln2_hi is exact for k < 2^11); e^r by
-/// its Taylor polynomial of degree 13 (truncation r^14/14! < 5e-18 relative), times 2^k built in
-/// the exponent bits. Error <= 1.15 ulp over [0, 300] (std::exp: 0.51; measured against expl
-/// on 3e6 points); tests/dpd/test_term_fibre_springs.cc checks the forces against eq. 2.11 in
-/// long double.
-inline double exp_taut(double s) {
-  constexpr double log2e = 1.4426950408889634074;
-  constexpr double shifter = 6755399441055744.0; // 1.5 * 2^52
-  constexpr double ln2_hi = 6.93147180369123816490e-01;
-  constexpr double ln2_lo = 1.90821492927058770002e-10;
-  const double t = s * log2e + shifter;
-  const double kd = t - shifter;
-  const double r = (s - kd * ln2_hi) - kd * ln2_lo;
-  double p = 1.0 / 6227020800.0; // 1/13!
-  p = p * r + 1.0 / 479001600.0;
-  p = p * r + 1.0 / 39916800.0;
-  p = p * r + 1.0 / 3628800.0;
-  p = p * r + 1.0 / 362880.0;
-  p = p * r + 1.0 / 40320.0;
-  p = p * r + 1.0 / 5040.0;
-  p = p * r + 1.0 / 720.0;
-  p = p * r + 1.0 / 120.0;
-  p = p * r + 1.0 / 24.0;
-  p = p * r + 1.0 / 6.0;
-  p = p * r + 0.5;
-  p = p * r + 1.0;
-  p = p * r + 1.0;
-  std::uint64_t tb;
-  std::memcpy(&tb, &t, sizeof tb);
-  // low bits of t hold k (0 <= k < 2^51); 2^k = (k + 1023) << 52
-  const std::uint64_t sb = (tb - 0x4338000000000000ULL + 1023ULL) << 52;
-  double scale;
-  std::memcpy(&scale, &sb, sizeof scale);
-  return p * scale;
 }
 
 /// phi, phi', phi'' of one bond: U = V0 k1/(2 k2) (g(k2 E^2) - 1), E = lambda^2 - 1 (lambda > 1).
@@ -122,8 +81,6 @@ FibreSprings::FibreSprings(const WallMesh& mesh, std::vector<FibreLaw> laws) {
       inv_l0_.push_back(1.0 / l0);
       v0k1_.push_back(family.d_f0[b] * l0 * h0 * laws[fi].k1);
       k2_.push_back(laws[fi].k2);
-      inv_l0_sq_.push_back(inv_l0_.back() * inv_l0_.back());
-      force_factor_.push_back(-2.0 * v0k1_.back() * inv_l0_sq_.back());
     }
   }
   scratch_.assign(static_cast<std::size_t>(n), 0.0);
@@ -155,50 +112,31 @@ double FibreSprings::energy(const Positions& x) const {
 }
 
 void FibreSprings::add_forces(const Positions& x, Positions& f) const {
-  // In blocks of `block` bonds (as wlc_pow_forces): (1) gather the bond vectors and lambda^2;
-  // (2) the force factors on contiguous arrays, branch free (slack bonds and the exponent cap are
-  // selects), with the exponential of exp_taut() so that the loop vectorizes (SSE2: two bonds per
-  // instruction; the libm call was ~40 % of this term); (3) the scatter.
   constexpr double cap = exponent_cap();
-  constexpr std::size_t block = 256;
-  alignas(64) double bx[block], by[block], bz[block], bc[block];
+  static const double ec = std::exp(cap);
   const double* xp = x.data();
   double* fp = f.data();
   const std::array<int, 2>* bd = bonds_.data();
-  const double *il2 = inv_l0_sq_.data(), *cf = force_factor_.data(), *k2 = k2_.data();
+  const double *il0 = inv_l0_.data(), *v0k1 = v0k1_.data(), *k2 = k2_.data();
   const std::size_t n_b = bonds_.size();
-  for (std::size_t b0 = 0; b0 < n_b; b0 += block) {
-    const std::size_t nb = std::min(block, n_b - b0);
-    const std::array<int, 2>* bb = bd + b0;
-    for (std::size_t k = 0; k < nb; ++k) {
-      const int i = 3 * bb[k][0], j = 3 * bb[k][1];
-      bx[k] = xp[i] - xp[j];
-      by[k] = xp[i + 1] - xp[j + 1];
-      bz[k] = xp[i + 2] - xp[j + 2];
-    }
-    const double *il2b = il2 + b0, *cfb = cf + b0, *k2b = k2 + b0;
-    for (std::size_t k = 0; k < nb; ++k) {
-      // lambda^2 without a square root
-      const double lam2 = (bx[k] * bx[k] + by[k] * by[k] + bz[k] * bz[k]) * il2b[k];
-      const double e = lam2 - 1.0, s = k2b[k] * e * e;
-      // g'(s) = e^s (s <= cap), e^cap (1 + s - cap) beyond; for s <= cap, s - sc = 0 exactly
-      const double sc = s <= cap ? s : cap;
-      const double g1 = exp_taut(sc) * (1.0 + (s - sc));
-      // phi'/l = 2 k1 V0 lambda E g'/(l0 l) = 2 k1 V0 E g' / l0^2; 0 for a slack bond
-      const double c = cfb[k] * e * g1;
-      bc[k] = lam2 <= 1.0 ? 0.0 : c;
-    }
-    for (std::size_t k = 0; k < nb; ++k) {
-      const int i = 3 * bb[k][0], j = 3 * bb[k][1];
-      const double c = bc[k];
-      const double fx = c * bx[k], fy = c * by[k], fz = c * bz[k];
-      fp[i] += fx;
-      fp[i + 1] += fy;
-      fp[i + 2] += fz;
-      fp[j] -= fx;
-      fp[j + 1] -= fy;
-      fp[j + 2] -= fz;
-    }
+  for (std::size_t b = 0; b < n_b; ++b) {
+    const int i = 3 * bd[b][0], j = 3 * bd[b][1];
+    const double dx = xp[i] - xp[j], dy = xp[i + 1] - xp[j + 1], dz = xp[i + 2] - xp[j + 2];
+    // lambda^2 without a square root; slack bonds cost one dot product
+    const double il2 = il0[b] * il0[b];
+    const double lam2 = (dx * dx + dy * dy + dz * dz) * il2;
+    if (lam2 <= 1.0)
+      continue;
+    const double e = lam2 - 1.0, s = k2[b] * e * e;
+    const double g1 = s <= cap ? std::exp(s) : ec * (1.0 + (s - cap));
+    // phi'/l = 2 k1 V0 lambda E g'/(l0 l) = 2 k1 V0 E g' / l0^2
+    const double c = -2.0 * v0k1[b] * il2 * e * g1;
+    fp[i] += c * dx;
+    fp[i + 1] += c * dy;
+    fp[i + 2] += c * dz;
+    fp[j] -= c * dx;
+    fp[j + 1] -= c * dy;
+    fp[j + 2] -= c * dz;
   }
 }
 

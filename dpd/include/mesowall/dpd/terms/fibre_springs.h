@@ -68,7 +68,6 @@ class FibreSprings : public ForceTerm {
   std::vector<std::array<int, 2>> bonds_;
   std::vector<int> family_;
   std::vector<double> l0_, inv_l0_, v0k1_, k2_; ///< per bond: l0, 1/l0, V0 k1, k2
-  std::vector<double> inv_l0_sq_, force_factor_;  ///< per bond: 1/l0^2, -2 V0 k1 / l0^2
   mutable std::vector<double> scratch_;
 };
 
