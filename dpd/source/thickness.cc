@@ -89,20 +89,7 @@ ThicknessField::ThicknessField(const WallMesh& mesh) {
 
 namespace {
 
-// Area of triangle (a, b, c) from raw column-major 3 x n coordinates.
-inline double raw_area(const double* X, int a, int b, int c) {
-  const double* pa = X + 3 * a;
-  const double* pb = X + 3 * b;
-  const double* pc = X + 3 * c;
-  const double e1x = pb[0] - pa[0], e1y = pb[1] - pa[1], e1z = pb[2] - pa[2];
-  const double e2x = pc[0] - pa[0], e2y = pc[1] - pa[1], e2z = pc[2] - pa[2];
-  const double nx = e1y * e2z - e1z * e2y;
-  const double ny = e1z * e2x - e1x * e2z;
-  const double nz = e1x * e2y - e1y * e2x;
-  return 0.5 * std::sqrt(nx * nx + ny * ny + nz * nz);
-}
-
-// |(b - a) x (c - a)|^2 of triangle (a, b, c) (4 A^2), as in raw_area().
+// |(b - a) x (c - a)|^2 of triangle (a, b, c) (4 A^2).
 inline double raw_normal_sq(const double* X, int a, int b, int c) {
   const double* pa = X + 3 * a;
   const double* pb = X + 3 * b;
@@ -113,6 +100,11 @@ inline double raw_normal_sq(const double* X, int a, int b, int c) {
   const double ny = e1z * e2x - e1x * e2z;
   const double nz = e1x * e2y - e1y * e2x;
   return nx * nx + ny * ny + nz * nz;
+}
+
+// Area of triangle (a, b, c) from raw column-major 3 x n coordinates.
+inline double raw_area(const double* X, int a, int b, int c) {
+  return 0.5 * std::sqrt(raw_normal_sq(X, a, b, c));
 }
 
 inline double raw_distance_sq(const double* X, int a, int b) {

@@ -15,9 +15,7 @@ namespace {
 
 void check_tube(const std::string& name) {
   const Case c = load_case(name);
-  const Model reference = c.dpd.matrix_model == dpd::MatrixConfig::Model::neo_hookean
-                              ? Model::membrane
-                              : Model::cauchy_born;
+  const Model reference = dpd_reference(c);
   const auto [e0, e1] = tube_convergence(c, reference);
   EXPECT_LE(e0.lambda_theta, 0.01) << name << " (paper resolution)";
   EXPECT_LE(e0.lambda_z, 0.025) << name << " (paper resolution)";

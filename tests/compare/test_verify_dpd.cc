@@ -29,9 +29,7 @@ TEST(VerifyDpdSheet, EachAlphaBothMatrices) {
   for (const char* name : {"sheet_a30_neo_hookean", "sheet_a40_neo_hookean", "sheet_a30_wlc_pow",
                            "sheet_a40_wlc_pow"}) {
     const Case c = load_case(name);
-    const Model reference = c.dpd.matrix_model == dpd::MatrixConfig::Model::neo_hookean
-                                ? Model::membrane
-                                : Model::cauchy_born;
+    const Model reference = dpd_reference(c);
     const ModelResult dpd = run_ok(c, Model::dpd), ref = run_ok(c, reference);
     const double ex = max_relative(dpd.table, ref.table, "lambda_x");
     const double ey = max_relative(dpd.table, ref.table, "lambda_y");

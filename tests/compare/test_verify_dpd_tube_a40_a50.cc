@@ -19,9 +19,7 @@ using namespace mesowall::compare::verify;
 namespace {
 void check_against_reference(const std::string& name) {
   const Case c = load_case(name);
-  const Model reference = c.dpd.matrix_model == dpd::MatrixConfig::Model::neo_hookean
-                              ? Model::membrane
-                              : Model::cauchy_born;
+  const Model reference = dpd_reference(c);
   ASSERT_GT(c.dpd.curvature_difference_stiffness, 0.0)
       << name << ": the case should enable the curvature-difference stabiliser";
   EXPECT_EQ(c.dpd.fibre_end_rows, dpd::FibreConfig::EndRows::lattice) << name;
