@@ -506,8 +506,10 @@ std::map<std::string, double> read_numbers(const std::string& path) {
     const std::string v = trim(l.substr(colon + 1));
     char* end = nullptr;
     const double x = std::strtod(v.c_str(), &end);
+    // the first occurrence wins: the ensemble's keys come before the per-seed "runs" array,
+    // which repeats some of them (steady_force_mN_per_mm)
     if (end != v.c_str())
-      m[l.substr(k0 + 1, k1 - k0 - 1)] = x;
+      m.emplace(l.substr(k0 + 1, k1 - k0 - 1), x);
   }
   return m;
 }

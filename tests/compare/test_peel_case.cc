@@ -8,6 +8,8 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <tuple>
+#include <vector>
 
 using namespace mesowall::compare;
 namespace fs = std::filesystem;
@@ -120,5 +122,34 @@ TEST(PeelCaseFiles, SmallCaseRunsEndToEnd) {
   EXPECT_GT(r.steady_force, r.energy_balance_force);
   const std::string md = peel_report_section(out.string(), {c});
   EXPECT_NE(md.find("peel_small"), std::string::npos);
+  fs::remove_all(out);
+}
+
+// The report's table and claims use the ensemble-mean steady force of summary.json, not the
+// per-seed values of its "runs" array that follow it under the same key (until this was fixed
+// the last seed's value was reported).
+TEST(PeelCaseFiles, ReportUsesTheEnsembleMeanNotTheLastSeed) {
+  const fs::path out = fs::temp_directory_path() / "mesowall_test_peel_report";
+  fs::remove_all(out);
+  std::vector<PeelCase> cases;
+  // ensemble means 0.7 (30 deg) > 0.6 (60 deg); the last seeds say the opposite (0.1 < 0.9)
+  for (const auto& [alpha, mean, last] : {std::tuple{30, 0.7, 0.1}, std::tuple{60, 0.6, 0.9}}) {
+    const std::string name = "peel_r" + std::to_string(alpha);
+    cases.push_back(parse_peel_case_string("set name = " + name + "\nset label = a" +
+                                               std::to_string(alpha) +
+                                               "\nsubsection material\n  set alpha = " +
+                                               std::to_string(alpha) + "\nend\n",
+                                           name + ".prm"));
+    fs::create_directories(out / name);
+    std::ofstream(out / name / "summary.json")
+        << "{\n  \"alpha_deg\": " << alpha << ",\n  \"n_seeds\": 2,\n"
+        << "  \"steady_force_mN_per_mm\": " << mean << ",\n"
+        << "  \"steady_force_sd_mN_per_mm\": 0.01,\n  \"energy_balance_force_mN_per_mm\": 0.5,\n"
+        << "  \"runs\": [\n    {\n      \"seed\": 1,\n      \"steady_force_mN_per_mm\": 0.5\n"
+        << "    },\n    {\n      \"seed\": 2,\n      \"steady_force_mN_per_mm\": " << last
+        << "\n    }\n  ]\n}\n";
+  }
+  const std::string md = peel_report_section(out.string(), cases);
+  EXPECT_NE(md.find("0.7 vs 0.6 mN/mm -> **holds**"), std::string::npos) << md;
   fs::remove_all(out);
 }
