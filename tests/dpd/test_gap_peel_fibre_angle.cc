@@ -1,4 +1,6 @@
-// Paper figure 7: "the 30 deg peel force exceeds the 60 deg one", measured on ensemble means.
+// Paper figure 7: "the 30 deg peel force exceeds the 60 deg one", asked here of the interface
+// mechanics (quasi-static, paired seeds). On the paper's own figure-7 cases (inertial drive) the
+// claim holds: tests/compare/test_long_peel_figure7.cc (label long).
 // Label "gap" (not in the default run): the claim does NOT hold here. Measured (3 paired seeds,
 // ~56 s CPU): 30 deg 0.940, 60 deg 0.948 mN/mm, paired ratio 0.9917 +- 0.0062, while the energy
 // balance with the measured arm strains (eps 0.126 vs 0.195) predicts 1.033; both forces are
