@@ -4,6 +4,7 @@
 #include "mesowall/compare/convergence.h"
 
 #include "mesowall/compare/cauchy_born.h"
+#include "mesowall/compare/summary.h"
 
 #include <algorithm>
 #include <cmath>
@@ -411,6 +412,17 @@ std::vector<std::string> write_study(const std::string& dir, const Case& c, cons
     const fs::path p = fs::path(dir) / ("convergence_" + c.name + "_" + r.study_keys[i] + ".csv");
     r.studies[i].to_table().write_csv(p.string());
     written.push_back(p.string());
+  }
+  // The runs left out of the fits, one per line (the report lists them); none: no file.
+  const fs::path failed = fs::path(dir) / ("convergence_" + c.name + "_failed.txt");
+  if (r.failures.empty()) {
+    fs::remove(failed);
+  } else {
+    std::string text;
+    for (const auto& f : r.failures)
+      text += f + "\n";
+    write_file_atomically(failed.string(), text);
+    written.push_back(failed.string());
   }
   if (!r.work_precision.empty()) {
     const fs::path p = fs::path(dir) / ("work_precision_" + c.name + ".csv");

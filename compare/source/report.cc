@@ -279,6 +279,21 @@ ReportData collect_results(const std::string& dir, const std::vector<Case>& case
           e.path().filename().string().rfind("convergence_", 0) == 0)
         files.push_back(e.path());
     std::sort(files.begin(), files.end());
+    std::vector<fs::path> failed;
+    for (const auto& e : fs::directory_iterator(dir)) {
+      const std::string n = e.path().filename().string();
+      if (e.is_regular_file() && n.rfind("convergence_", 0) == 0 && n.size() > 11 &&
+          n.compare(n.size() - 11, 11, "_failed.txt") == 0)
+        failed.push_back(e.path());
+    }
+    std::sort(failed.begin(), failed.end());
+    for (const auto& f : failed) {
+      std::ifstream in(f);
+      std::string line;
+      while (std::getline(in, line))
+        if (!line.empty())
+          d.convergence_failures.push_back(line);
+    }
     for (const auto& f : files) {
       auto t = try_read(f);
       if (!t || t->find("h_mm") < 0)
@@ -520,6 +535,12 @@ void write_report(const std::string& dir, const ReportData& data) {
         }
       }
     s << "\n";
+    if (!data.convergence_failures.empty()) {
+      s << "Study runs that failed and are left out of the fits:\n\n";
+      for (const auto& f : data.convergence_failures)
+        s << "- " << f << "\n";
+      s << "\n";
+    }
     for (const auto& st : data.convergence)
       s << "```\n" << st.text_table() << "```\n\n";
     s << images(dir, "", "convergence_");

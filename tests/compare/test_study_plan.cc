@@ -6,6 +6,7 @@
 
 #include "mesowall/compare/case_parser.h"
 #include "mesowall/compare/convergence.h"
+#include "mesowall/compare/report.h"
 #include "mesowall/compare/runner.h"
 
 #include <gtest/gtest.h>
@@ -148,6 +149,19 @@ TEST(StudyPlan, AssembleRecoversKnownErrorsAndOrder) {
   ASSERT_EQ(s2.failures.size(), 1u);
   EXPECT_NE(s2.failures[0].find("step 7"), std::string::npos);
   EXPECT_EQ(s2.studies[0].levels.size(), 3u);
+  // ... and written beside the study, where the report finds it; a later study without failures
+  // removes the file.
+  const fs::path dir =
+      fs::temp_directory_path() / ("mesowall_study_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  write_study(dir.string(), c, s2);
+  const ReportData data = collect_results(dir.string(), {});
+  ASSERT_EQ(data.convergence_failures.size(), 1u);
+  EXPECT_NE(data.convergence_failures[0].find("step 7"), std::string::npos);
+  EXPECT_EQ(data.convergence.size(), 1u);
+  write_study(dir.string(), c, s);
+  EXPECT_TRUE(collect_results(dir.string(), {}).convergence_failures.empty());
+  fs::remove_all(dir);
 
   // Work-precision CSV round trip.
   const fs::path f =

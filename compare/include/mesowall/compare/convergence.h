@@ -143,8 +143,9 @@ struct StudyResult {
 /// Builds the studies from the runs of plan.variants (same order).
 StudyResult assemble_study(const StudyPlan& plan, const std::vector<CaseRun>& runs);
 
-/// Writes DIR/convergence_<case>_<key>.csv for each study and DIR/work_precision_<case>.csv.
-/// Returns the paths written.
+/// Writes DIR/convergence_<case>_<key>.csv for each study, DIR/work_precision_<case>.csv and,
+/// if runs failed, DIR/convergence_<case>_failed.txt (one "variant: message" per line; removed
+/// when none failed). Returns the paths written.
 std::vector<std::string> write_study(const std::string& dir, const Case& c, const StudyResult& r);
 
 } // namespace mesowall::compare

@@ -77,6 +77,8 @@ struct ReportData {
   std::vector<CaseReport> cases;
   std::vector<ConvergenceStudy> convergence;  ///< DPD and FE studies (their CSVs in DIR)
   std::vector<std::string> convergence_files; ///< the CSV of each study (relative to DIR)
+  /// Study runs that failed and were left out of the fits (DIR/convergence_*_failed.txt).
+  std::vector<std::string> convergence_failures;
   /// Work-precision points per representative case (DIR/work_precision_<case>.csv).
   std::vector<std::pair<std::string, std::vector<WorkPoint>>> work_precision;
   std::vector<std::string> notes; ///< free lines shown at the top
