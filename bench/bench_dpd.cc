@@ -11,6 +11,7 @@
 #include <mesowall/dpd/mesh/paper_meshes.h>
 #include <mesowall/dpd/run.h>
 #include <mesowall/dpd/scene.h>
+#include <mesowall/dpd/simd.h>
 #include <mesowall/dpd/solvers/velocity_verlet.h>
 #include <mesowall/dpd/terms/edge_forces.h>
 #include <mesowall/dpd/terms/luminal_pressure.h>
@@ -187,8 +188,13 @@ void bm_compute_forces(benchmark::State& state, std::string mesh_name, MatrixCon
 }
 
 /// A full explicit step with every term on: refresh (thickness, coefficients), all forces, damped
-/// semi-implicit Euler update of v and x (the work of one FIRE / damped-dynamics iteration).
-void bm_full_step(benchmark::State& state, std::string mesh_name, MatrixConfig::Model model) {
+/// semi-implicit Euler update of v and x (the work of one FIRE / damped-dynamics iteration), with
+/// the kernels of `level` (mesowall/dpd/simd.h; full_step/... runs the default level).
+void bm_full_step(benchmark::State& state, std::string mesh_name, MatrixConfig::Model model,
+                  simd::Level level) {
+  const simd::Level saved = simd::level();
+  simd::set_level(level);
+  state.SetLabel(simd::name(level));
   Scene s = loaded_scene(mesh_name, model);
   Particles& p = s.particles;
   const double dt = 0.1 * std::sqrt(p.mass.minCoeff() / s.stiffness_bound(p.x));
@@ -220,6 +226,7 @@ void bm_full_step(benchmark::State& state, std::string mesh_name, MatrixConfig::
       state.ResumeTiming();
     }
   }
+  simd::set_level(saved);
   if (!p.x.allFinite())
     state.SkipWithError("non-finite state");
   set_rate(state, n);
@@ -279,8 +286,13 @@ void register_all() {
     const std::string tag = std::string("/") + model_name(model);
     for (const auto& [mesh, label] : {std::pair{sheet, "sheet"}, std::pair{tube, "tube"}}) {
       const std::string base = std::string(label) + tag;
-      benchmark::RegisterBenchmark(("full_step/" + base).c_str(), bm_full_step, mesh, model)
+      benchmark::RegisterBenchmark(("full_step/" + base).c_str(), bm_full_step, mesh, model,
+                                   simd::level())
           ->ComputeStatistics("min", minimum);
+      if (simd::level() != simd::Level::baseline)
+        benchmark::RegisterBenchmark(("full_step_baseline/" + base).c_str(), bm_full_step, mesh,
+                                     model, simd::Level::baseline)
+            ->ComputeStatistics("min", minimum);
       benchmark::RegisterBenchmark(("forces/" + base).c_str(), bm_forces, mesh, model)
           ->ComputeStatistics("min", minimum);
       benchmark::RegisterBenchmark(("update_state/" + base).c_str(), bm_update_state, mesh, model)

@@ -9,3 +9,10 @@ target_link_libraries(mesowall_dpd PUBLIC mesowall_common Eigen3::Eigen Threads:
 # the x86-64 baseline; no -march). Neither changes a value: IEEE operations are correctly rounded
 # either way, and neither allows reassociation or contraction.
 target_compile_options(mesowall_dpd PRIVATE ${MESOWALL_WARNINGS} -fno-math-errno -fno-trapping-math)
+# The blocked force/thickness kernels built twice, SSE2 and AVX2 (target attribute, no -march),
+# chosen at run time (dpd/include/mesowall/dpd/simd.h); bitwise the same values (no FMA, no
+# reassociation; tests/dpd/test_simd_kernels.cc). OFF: the SSE2 code only.
+option(MESOWALL_DPD_AVX2_KERNELS "AVX2 builds (run-time dispatch) of the DPD kernels" ON)
+if(MESOWALL_DPD_AVX2_KERNELS)
+  target_compile_definitions(mesowall_dpd PUBLIC MESOWALL_DPD_AVX2_KERNELS)
+endif()

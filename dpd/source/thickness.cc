@@ -1,3 +1,4 @@
+#include <mesowall/dpd/simd.h>
 #include <mesowall/dpd/thickness.h>
 
 #include <Eigen/Geometry>
@@ -114,6 +115,54 @@ inline double raw_distance_sq(const double* X, int a, int b) {
   return dx * dx + dy * dy + dz * dz;
 }
 
+// |n|^2 of every triangle first, then h_t = h_t0 A_t0 / (|n|/2) on contiguous arrays (the
+// square roots and divisions vectorize; the same values as raw_area()).
+MESOWALL_SIMD_BODY
+void triangle_thickness_body(std::size_t n_t, const double* X, const int* t, const double* h0A0,
+                             double* htp) {
+  for (std::size_t k = 0; k < n_t; ++k, t += 3)
+    htp[k] = raw_normal_sq(X, t[0], t[1], t[2]);
+  for (std::size_t k = 0; k < n_t; ++k)
+    htp[k] = h0A0[k] / (0.5 * std::sqrt(htp[k]));
+}
+
+// Eqs. 2.4-2.5 for nb <= 128 fibre particles fb[k] bound to the triangles with vertices v[3k..]:
+// squared distances and vertex thicknesses gathered, then the weights on contiguous arrays
+// (square roots, division and the D = 0 select vectorize), then stored into hp.
+constexpr std::size_t fibre_kernel_block = 128;
+
+MESOWALL_SIMD_BODY
+void fibre_thickness_body(std::size_t nb, const double* X, const int* fb, const int* v,
+                          double* hpp) {
+  constexpr std::size_t block = fibre_kernel_block;
+  alignas(64) double q0[block], q1[block], q2[block], g0[block], g1[block], g2[block], hf[block];
+  for (std::size_t k = 0; k < nb; ++k, v += 3) {
+    q0[k] = raw_distance_sq(X, fb[k], v[0]);
+    q1[k] = raw_distance_sq(X, fb[k], v[1]);
+    q2[k] = raw_distance_sq(X, fb[k], v[2]);
+    g0[k] = hpp[v[0]];
+    g1[k] = hpp[v[1]];
+    g2[k] = hpp[v[2]];
+  }
+  for (std::size_t k = 0; k < nb; ++k) {
+    const double d0 = std::sqrt(q0[k]), d1 = std::sqrt(q1[k]), d2 = std::sqrt(q2[k]);
+    const double D = d0 + d1 + d2;
+    const double w = ((D - d0) * g0[k] + (D - d1) * g1[k] + (D - d2) * g2[k]) * (0.5 / D);
+    const double mean = (g0[k] + g1[k] + g2[k]) * (1.0 / 3.0);
+    hf[k] = D > 0.0 ? w : mean;
+  }
+  for (std::size_t k = 0; k < nb; ++k)
+    hpp[fb[k]] = hf[k];
+}
+
+MESOWALL_SIMD_KERNEL(triangle_thickness_kernel, triangle_thickness_body,
+                     (std::size_t n_t, const double* X, const int* t, const double* h0A0,
+                      double* htp),
+                     (n_t, X, t, h0A0, htp))
+MESOWALL_SIMD_KERNEL(fibre_thickness_block, fibre_thickness_body,
+                     (std::size_t nb, const double* X, const int* fb, const int* v, double* hpp),
+                     (nb, X, fb, v, hpp))
+
 } // namespace
 
 void ThicknessField::triangle_areas(const Positions& x, Eigen::VectorXd& areas) const {
@@ -139,12 +188,7 @@ void ThicknessField::compute(const Positions& x, Eigen::VectorXd& hp, Eigen::Vec
   const int* t = tri_.data();
   const double* h0A0 = h0A0_.data();
   double* htp = ht.data();
-  // |n|^2 of every triangle first, then h_t = h_t0 A_t0 / (|n|/2) on contiguous arrays (the
-  // square roots and divisions vectorize; the same values as raw_area()).
-  for (Eigen::Index k = 0; k < n_t; ++k, t += 3)
-    htp[k] = raw_normal_sq(X, t[0], t[1], t[2]);
-  for (Eigen::Index k = 0; k < n_t; ++k)
-    htp[k] = h0A0[k] / (0.5 * std::sqrt(htp[k]));
+  triangle_thickness_kernel(static_cast<std::size_t>(n_t), X, t, h0A0, htp);
   // Matrix particles (those in a triangle): mean over incident triangles.
   double* hpp = hp.data();
   const std::size_t n_m = mean_particle_.size();
@@ -158,30 +202,13 @@ void ThicknessField::compute(const Positions& x, Eigen::VectorXd& hp, Eigen::Vec
   // Fibre particles: eqs. 2.4-2.5 (the bound triangle's vertex thicknesses are final above).
   // In blocks: squared distances and vertex thicknesses gathered, then the weights on contiguous
   // arrays (square roots, division and the D = 0 select vectorize), then stored.
-  constexpr std::size_t block = max_fibre_block;
-  alignas(64) double q0[block], q1[block], q2[block], g0[block], g1[block], g2[block], hf[block];
   const std::size_t n_b = fibre_particle_.size();
   for (std::size_t k0 = 0; k0 < n_b; k0 += fibre_block_) {
     const std::size_t nb = std::min(fibre_block_, n_b - k0);
     const int* fb = fibre_particle_.data() + k0;
     const int* v = fibre_vertex_.data() + 3 * k0;
-    for (std::size_t k = 0; k < nb; ++k, v += 3) {
-      q0[k] = raw_distance_sq(X, fb[k], v[0]);
-      q1[k] = raw_distance_sq(X, fb[k], v[1]);
-      q2[k] = raw_distance_sq(X, fb[k], v[2]);
-      g0[k] = hpp[v[0]];
-      g1[k] = hpp[v[1]];
-      g2[k] = hpp[v[2]];
-    }
-    for (std::size_t k = 0; k < nb; ++k) {
-      const double d0 = std::sqrt(q0[k]), d1 = std::sqrt(q1[k]), d2 = std::sqrt(q2[k]);
-      const double D = d0 + d1 + d2;
-      const double w = ((D - d0) * g0[k] + (D - d1) * g1[k] + (D - d2) * g2[k]) * (0.5 / D);
-      const double mean = (g0[k] + g1[k] + g2[k]) * (1.0 / 3.0);
-      hf[k] = D > 0.0 ? w : mean;
-    }
-    for (std::size_t k = 0; k < nb; ++k)
-      hpp[fb[k]] = hf[k];
+    static_assert(max_fibre_block == fibre_kernel_block);
+    fibre_thickness_block(nb, X, fb, v, hpp);
   }
   for (int p : isolated_)
     hpp[p] = h0_particle_[p];

@@ -1,3 +1,4 @@
+#include <mesowall/dpd/simd.h>
 #include <mesowall/dpd/terms/area_constraint.h>
 #include <mesowall/dpd/terms/term_geometry.h>
 
@@ -83,21 +84,14 @@ double AreaConstraint::energy(const Positions& x) const {
   return e;
 }
 
-void AreaConstraint::add_forces(const Positions& xm, Positions& fm) const {
-  // f_k = -dU/dA (n x e_k)/(2|n|), dU/dA = k_a h_t (A - A0)/A0 = c_t (A - A0), A = |n|/2:
-  // f_k = -c_t (1/4 - A0/(2|n|)) (n x e_k). In blocks of `block` triangles: (1) the normals;
-  // (2) the factors on contiguous arrays (the square root and the division vectorize: their
-  // latency per triangle dominated the one-pass loop); (3) the scatter, with the edge vectors
-  // recomputed from the positions. The same operations in the same order as one pass: the forces
-  // are bitwise those of the one-pass loop.
+namespace {
+
+/// The add_forces loop (see AreaConstraint::add_forces) on raw arrays.
+MESOWALL_SIMD_BODY
+void area_forces_body(std::size_t n_t, const std::array<int, 3>* tr, const double* c,
+                      const double* a0, const double* x, double* f) {
   constexpr std::size_t block = 128;
   alignas(64) double bnx[block], bny[block], bnz[block], bk[block];
-  const double* x = xm.data();
-  double* f = fm.data();
-  const std::size_t n_t = tri_.size();
-  const double* c = c_.data();
-  const double* a0 = a0_.data();
-  const std::array<int, 3>* tr = tri_.data();
   for (std::size_t t0 = 0; t0 < n_t; t0 += block) {
     const std::size_t nb = std::min(block, n_t - t0);
     const std::array<int, 3>* tb = tr + t0;
@@ -135,6 +129,23 @@ void AreaConstraint::add_forces(const Positions& xm, Positions& fm) const {
       f[i2 + 2] += kk * (nx * ay - ny * ax);
     }
   }
+}
+
+MESOWALL_SIMD_KERNEL(area_forces, area_forces_body,
+                     (std::size_t n_t, const std::array<int, 3>* tr, const double* c,
+                      const double* a0, const double* x, double* f),
+                     (n_t, tr, c, a0, x, f))
+
+} // namespace
+
+void AreaConstraint::add_forces(const Positions& xm, Positions& fm) const {
+  // f_k = -dU/dA (n x e_k)/(2|n|), dU/dA = k_a h_t (A - A0)/A0 = c_t (A - A0), A = |n|/2:
+  // f_k = -c_t (1/4 - A0/(2|n|)) (n x e_k). In blocks of `block` triangles: (1) the normals;
+  // (2) the factors on contiguous arrays (the square root and the division vectorize: their
+  // latency per triangle dominated the one-pass loop); (3) the scatter, with the edge vectors
+  // recomputed from the positions. The same operations in the same order as one pass: the forces
+  // are bitwise those of the one-pass loop.
+  area_forces(tri_.size(), tri_.data(), c_.data(), a0_.data(), xm.data(), fm.data());
 }
 
 double AreaConstraint::stiffness_bound(const Positions& x) const {

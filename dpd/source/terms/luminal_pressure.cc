@@ -1,3 +1,4 @@
+#include <mesowall/dpd/simd.h>
 #include <mesowall/dpd/terms/luminal_pressure.h>
 #include <mesowall/dpd/terms/term_geometry.h>
 
@@ -29,6 +30,12 @@ LuminalPressure::LuminalPressure(const WallMesh& mesh, double pressure_kPa)
   }
   ratio_.assign(tri_.size(), 1.0);
   scratch_.assign(static_cast<std::size_t>(n), 0.0);
+  std::vector<std::pair<int, int>> pairs;
+  for (std::size_t t = 0; t < tri_.size(); ++t)
+    for (int a = 0; a < 3; ++a)
+      pairs.emplace_back(tri_[t][a], static_cast<int>(t));
+  pull_ = terms::PullIndex(pairs, static_cast<int>(n));
+  face_.assign(3 * tri_.size(), 0.0);
   freeze(mesh.X0);
 }
 
@@ -55,21 +62,15 @@ void LuminalPressure::update_coefficients(const Particles& particles) {
   freeze(particles.x);
 }
 
-void LuminalPressure::update_coefficients_with(const Particles& particles,
-                                               const Eigen::VectorXd& triangle_thickness) {
-  const std::size_t n_t = tri_.size();
-  if (static_cast<std::size_t>(triangle_thickness.size()) != n_t)
-    throw std::runtime_error("LuminalPressure::update_coefficients_with: " +
-                             std::to_string(triangle_thickness.size()) +
-                             " triangle thicknesses for " + std::to_string(n_t) +
-                             " triangles (the term must be built on the scene's mesh)");
-  // as freeze(): h_t = h0A0 / A_t is the thickness pass's value to the bit (2 h0A0 / |n| there)
-  // squared centroid radii first, then the factors on contiguous arrays (vectorized)
-  const double* x = particles.x.data();
-  const double* ht = triangle_thickness.data();
-  double* ratio = ratio_.data();
+namespace {
+
+/// update_coefficients_with's loops on raw arrays: squared centroid radii first, then the factors
+/// (r - h/2)/r on contiguous arrays (the square root and division vectorize).
+MESOWALL_SIMD_BODY
+void pressure_ratios_body(std::size_t n_t, const std::array<int, 3>* tri, const double* x,
+                          const double* ht, double* ratio) {
   for (std::size_t t = 0; t < n_t; ++t) {
-    const int i0 = 3 * tri_[t][0], i1 = 3 * tri_[t][1], i2 = 3 * tri_[t][2];
+    const int i0 = 3 * tri[t][0], i1 = 3 * tri[t][1], i2 = 3 * tri[t][2];
     const double cx = (x[i0] + x[i1] + x[i2]) * (1.0 / 3.0);
     const double cy = (x[i0 + 1] + x[i1 + 1] + x[i2 + 1]) * (1.0 / 3.0);
     ratio[t] = cx * cx + cy * cy;
@@ -82,6 +83,25 @@ void LuminalPressure::update_coefficients_with(const Particles& particles,
   }
 }
 
+MESOWALL_SIMD_KERNEL(pressure_ratios, pressure_ratios_body,
+                     (std::size_t n_t, const std::array<int, 3>* tri, const double* x,
+                      const double* ht, double* ratio),
+                     (n_t, tri, x, ht, ratio))
+
+} // namespace
+
+void LuminalPressure::update_coefficients_with(const Particles& particles,
+                                               const Eigen::VectorXd& triangle_thickness) {
+  const std::size_t n_t = tri_.size();
+  if (static_cast<std::size_t>(triangle_thickness.size()) != n_t)
+    throw std::runtime_error("LuminalPressure::update_coefficients_with: " +
+                             std::to_string(triangle_thickness.size()) +
+                             " triangle thicknesses for " + std::to_string(n_t) +
+                             " triangles (the term must be built on the scene's mesh)");
+  // as freeze(): h_t = h0A0 / A_t is the thickness pass's value to the bit (2 h0A0 / |n| there)
+  pressure_ratios(n_t, tri_.data(), particles.x.data(), triangle_thickness.data(), ratio_.data());
+}
+
 double LuminalPressure::energy(const Positions& x) const {
   double e = 0.0;
   for (std::size_t t = 0; t < tri_.size(); ++t) {
@@ -92,23 +112,22 @@ double LuminalPressure::energy(const Positions& x) const {
 }
 
 void LuminalPressure::add_forces(const Positions& xm, Positions& fm) const {
+  // Face forces (P_eff/6) n_t of every triangle on a contiguous array, then each vertex sums its
+  // triangles' in ascending t (terms::PullIndex: bitwise the triangle-by-triangle scatter).
   const double* x = xm.data();
-  double* f = fm.data();
+  double* g = face_.data();
   const std::size_t n_t = tri_.size();
   const double p6 = p_ / 6.0;
-  for (std::size_t t = 0; t < n_t; ++t) {
+  for (std::size_t t = 0; t < n_t; ++t, g += 3) {
     const int i0 = 3 * tri_[t][0], i1 = 3 * tri_[t][1], i2 = 3 * tri_[t][2];
     const double ax = x[i1] - x[i0], ay = x[i1 + 1] - x[i0 + 1], az = x[i1 + 2] - x[i0 + 2];
     const double bx = x[i2] - x[i0], by = x[i2 + 1] - x[i0 + 1], bz = x[i2 + 2] - x[i0 + 2];
     const double c = p6 * ratio_[t];
-    const double fx = c * (ay * bz - az * by), fy = c * (az * bx - ax * bz),
-                 fz = c * (ax * by - ay * bx);
-    for (const int i : {i0, i1, i2}) {
-      f[i] += fx;
-      f[i + 1] += fy;
-      f[i + 2] += fz;
-    }
+    g[0] = c * (ay * bz - az * by);
+    g[1] = c * (az * bx - ax * bz);
+    g[2] = c * (ax * by - ay * bx);
   }
+  pull_.pull(face_.data(), fm.data());
 }
 
 double LuminalPressure::stiffness_bound(const Positions& x) const {

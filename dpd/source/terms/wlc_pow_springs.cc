@@ -1,3 +1,4 @@
+#include <mesowall/dpd/simd.h>
 #include <mesowall/dpd/terms/term_geometry.h>
 #include <mesowall/dpd/terms/wlc_pow_springs.h>
 
@@ -174,8 +175,10 @@ namespace {
 /// One square root and one division per spring: 1/l and 1/(1-x) from q = 1/(l (1-x_c)),
 /// x_c = min(x, x_g) (beyond the guard 1/l = (1-x_g) q, within round-off of 1/l).
 template <int M>
-void wlc_pow_forces(std::size_t n_s, const std::array<int, 2>* sp, const double* inv_lmax,
-                    const double* a, const double* kp, double m, const double* x, double* f) {
+MESOWALL_SIMD_BODY void wlc_pow_forces_body(std::size_t n_s, const std::array<int, 2>* sp,
+                                            const double* inv_lmax, const double* a,
+                                            const double* kp, double m, const double* x,
+                                            double* f) {
   constexpr double xg = WlcPowSprings::guard_x();
   constexpr std::size_t block = 256;
   const double dwg = dw_of(xg);
@@ -230,6 +233,29 @@ void wlc_pow_forces(std::size_t n_s, const std::array<int, 2>* sp, const double*
       f[i + 2] += fz;
     }
   }
+}
+
+#if MESOWALL_SIMD_HAVE_AVX2
+template <int M>
+MESOWALL_SIMD_AVX2 void wlc_pow_forces_avx2(std::size_t n_s, const std::array<int, 2>* sp,
+                                            const double* inv_lmax, const double* a,
+                                            const double* kp, double m, const double* x,
+                                            double* f) {
+  wlc_pow_forces_body<M>(n_s, sp, inv_lmax, a, kp, m, x, f);
+}
+#endif
+
+/// wlc_pow_forces_body built for AVX2 or the baseline (simd.h).
+template <int M>
+void wlc_pow_forces(std::size_t n_s, const std::array<int, 2>* sp, const double* inv_lmax,
+                    const double* a, const double* kp, double m, const double* x, double* f) {
+#if MESOWALL_SIMD_HAVE_AVX2
+  if (simd::use_avx2()) {
+    wlc_pow_forces_avx2<M>(n_s, sp, inv_lmax, a, kp, m, x, f);
+    return;
+  }
+#endif
+  wlc_pow_forces_body<M>(n_s, sp, inv_lmax, a, kp, m, x, f);
 }
 
 } // namespace

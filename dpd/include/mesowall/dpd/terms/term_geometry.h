@@ -9,6 +9,9 @@
 #include <Eigen/Geometry>
 
 #include <cmath>
+#include <cstddef>
+#include <utility>
+#include <vector>
 
 namespace mesowall::dpd::terms {
 
@@ -89,5 +92,61 @@ inline void push_triangle_matrix(Triplets& t, const int v[3],
     for (int b = 0; b < 3; ++b)
       push_block(t, v[a], v[b], m.block<3, 3>(3 * a, 3 * b));
 }
+
+/// Gather ("pull") form of a term's force scatter. A term whose loop adds contribution vectors
+/// g_s (3 doubles each, slot s) into f[p] in some order writes them to a contiguous array instead
+/// and calls pull(); pull() adds to every particle, in registers, its contributions in the
+/// order the scatter loop added them, and stores it once. The same additions in the same order:
+/// the forces are bitwise those of the scatter loop (a subtraction f -= v is stored as g = -v:
+/// a - v == a + (-v) in IEEE arithmetic). It removes the scattered read-modify-write of f (and
+/// the store-to-load chains through particles shared by consecutive triangles or bonds).
+class PullIndex {
+ public:
+  PullIndex() = default;
+  /// `pairs` = (particle, slot) in the order the scatter loop adds slot's vector into particle's
+  /// force; every particle index in [0, n_particles).
+  PullIndex(const std::vector<std::pair<int, int>>& pairs, int n_particles) {
+    std::vector<int> count(static_cast<std::size_t>(n_particles), 0);
+    for (const auto& ps : pairs)
+      ++count[static_cast<std::size_t>(ps.first)];
+    std::vector<int> pos(static_cast<std::size_t>(n_particles), -1);
+    start_.push_back(0);
+    for (int p = 0; p < n_particles; ++p) {
+      const int c = count[static_cast<std::size_t>(p)];
+      if (c == 0)
+        continue;
+      pos[static_cast<std::size_t>(p)] = start_.back();
+      particle3_.push_back(3 * p);
+      start_.push_back(start_.back() + c);
+    }
+    slot3_.resize(pairs.size());
+    for (const auto& ps : pairs) // stable: each particle's slots in the given order
+      slot3_[static_cast<std::size_t>(pos[static_cast<std::size_t>(ps.first)]++)] = 3 * ps.second;
+  }
+
+  /// f[p] += g[s] over the (p, s) pairs, per particle in the given order; g has 3 doubles per slot.
+  void pull(const double* g, double* f) const {
+    const std::size_t n = particle3_.size();
+    const int* slot = slot3_.data();
+    for (std::size_t q = 0; q < n; ++q) {
+      const int p = particle3_[q], e = start_[q + 1];
+      double sx = f[p], sy = f[p + 1], sz = f[p + 2];
+      for (int r = start_[q]; r < e; ++r) {
+        const double* gs = g + slot[r];
+        sx += gs[0];
+        sy += gs[1];
+        sz += gs[2];
+      }
+      f[p] = sx;
+      f[p + 1] = sy;
+      f[p + 2] = sz;
+    }
+  }
+
+ private:
+  std::vector<int> particle3_; ///< 3 x particle index of every particle with a contribution
+  std::vector<int> start_;     ///< CSR offsets into slot3_
+  std::vector<int> slot3_;     ///< 3 x slot, per particle in the scatter loop's order
+};
 
 } // namespace mesowall::dpd::terms
