@@ -57,6 +57,26 @@ void AreaConstraint::update_coefficients(const Particles& particles) {
   }
 }
 
+namespace {
+
+/// update_coefficients_with's loop on raw arrays (the select and the division vectorize).
+MESOWALL_SIMD_BODY
+void area_coefficients_body(std::size_t n_t, double k_a, const double* ht, const double* h0,
+                            const double* a0, double* h, double* c) {
+  for (std::size_t t = 0; t < n_t; ++t) {
+    const double ht_t = std::isfinite(ht[t]) ? ht[t] : h0[t];
+    h[t] = ht_t;
+    c[t] = k_a * ht_t / a0[t];
+  }
+}
+
+MESOWALL_SIMD_KERNEL(area_coefficients, area_coefficients_body,
+                     (std::size_t n_t, double k_a, const double* ht, const double* h0,
+                      const double* a0, double* h, double* c),
+                     (n_t, k_a, ht, h0, a0, h, c))
+
+} // namespace
+
 void AreaConstraint::update_coefficients_with(const Particles& particles,
                                               const Eigen::VectorXd& triangle_thickness) {
   const std::size_t n_t = tri_.size();
@@ -65,12 +85,9 @@ void AreaConstraint::update_coefficients_with(const Particles& particles,
                              std::to_string(triangle_thickness.size()) +
                              " triangle thicknesses for " + std::to_string(n_t) +
                              " triangles (the term must be built on the scene's mesh)");
-  const double* ht = triangle_thickness.data();
-  for (std::size_t t = 0; t < n_t; ++t) {
-    // ht = h0A0 / A exactly as in update_coefficients(); A = 0 (or NaN) gives a non-finite ht
-    h_[t] = std::isfinite(ht[t]) ? ht[t] : h0_[t];
-    c_[t] = k_a_ * h_[t] / a0_[t];
-  }
+  // ht = h0A0 / A exactly as in update_coefficients(); A = 0 (or NaN) gives a non-finite ht
+  area_coefficients(n_t, k_a_, triangle_thickness.data(), h0_.data(), a0_.data(), h_.data(),
+                    c_.data());
 }
 
 double AreaConstraint::energy(const Positions& x) const {
