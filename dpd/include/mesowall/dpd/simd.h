@@ -30,18 +30,24 @@
 /// AVX2 if simd::use_avx2(), else built for the baseline. Example:
 /// `MESOWALL_SIMD_KERNEL(scale, scale_body, (std::size_t n, double* v), (n, v))`.
 #if MESOWALL_SIMD_HAVE_AVX2
-#define MESOWALL_SIMD_KERNEL(name, body, params, args)                                           \
-  MESOWALL_SIMD_AVX2 void name##_avx2 params { body args; }                                      \
-  void name##_baseline params { body args; }                                                     \
-  void name params {                                                                             \
-    if (::mesowall::dpd::simd::use_avx2())                                                       \
-      name##_avx2 args;                                                                          \
-    else                                                                                         \
-      name##_baseline args;                                                                      \
+#define MESOWALL_SIMD_KERNEL(name, body, params, args)                                             \
+  MESOWALL_SIMD_AVX2 void name##_avx2 params {                                                     \
+    body args;                                                                                     \
+  }                                                                                                \
+  void name##_baseline params {                                                                    \
+    body args;                                                                                     \
+  }                                                                                                \
+  void name params {                                                                               \
+    if (::mesowall::dpd::simd::use_avx2())                                                         \
+      name##_avx2 args;                                                                            \
+    else                                                                                           \
+      name##_baseline args;                                                                        \
   }
 #else
-#define MESOWALL_SIMD_KERNEL(name, body, params, args)                                           \
-  void name params { body args; }
+#define MESOWALL_SIMD_KERNEL(name, body, params, args)                                             \
+  void name params {                                                                               \
+    body args;                                                                                     \
+  }
 #endif
 
 namespace mesowall::dpd::simd {

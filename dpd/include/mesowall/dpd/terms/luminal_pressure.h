@@ -56,7 +56,7 @@ class LuminalPressure : public ForceTerm {
   double p_;
   double bound_factor_ = 0.0; ///< max over particles of sum of incident |e|/12 (times |P|)
   mutable std::vector<double> scratch_;
-  terms::PullIndex pull_;           ///< the three vertices of every triangle, ascending t
+  terms::PullIndex pull_;            ///< the three vertices of every triangle, ascending t
   mutable std::vector<double> face_; ///< add_forces: (P_eff/6) n_t per triangle (3 per triangle)
 };
 
