@@ -57,7 +57,9 @@ class LuminalPressure : public ForceTerm {
   double bound_factor_ = 0.0; ///< max over particles of sum of incident |e|/12 (times |P|)
   mutable std::vector<double> scratch_;
   terms::PullIndex pull_;            ///< the three vertices of every triangle, ascending t
-  mutable std::vector<double> face_; ///< add_forces: (P_eff/6) n_t per triangle (3 per triangle)
+  /// add_forces's scratch, (P_eff/6) n_t per triangle: like scratch_, one term object is not
+  /// for concurrent calls (every scene owns its terms)
+  mutable std::vector<double> face_;
 };
 
 } // namespace mesowall::dpd
