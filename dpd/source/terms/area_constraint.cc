@@ -1,3 +1,4 @@
+#include <mesowall/dpd/simd.h>
 #include <mesowall/dpd/terms/area_constraint.h>
 #include <mesowall/dpd/terms/term_geometry.h>
 
@@ -56,6 +57,26 @@ void AreaConstraint::update_coefficients(const Particles& particles) {
   }
 }
 
+namespace {
+
+/// update_coefficients_with's loop on raw arrays (the select and the division vectorize).
+MESOWALL_SIMD_BODY
+void area_coefficients_body(std::size_t n_t, double k_a, const double* ht, const double* h0,
+                            const double* a0, double* h, double* c) {
+  for (std::size_t t = 0; t < n_t; ++t) {
+    const double ht_t = std::isfinite(ht[t]) ? ht[t] : h0[t];
+    h[t] = ht_t;
+    c[t] = k_a * ht_t / a0[t];
+  }
+}
+
+MESOWALL_SIMD_KERNEL(area_coefficients, area_coefficients_body,
+                     (std::size_t n_t, double k_a, const double* ht, const double* h0,
+                      const double* a0, double* h, double* c),
+                     (n_t, k_a, ht, h0, a0, h, c))
+
+} // namespace
+
 void AreaConstraint::update_coefficients_with(const Particles& particles,
                                               const Eigen::VectorXd& triangle_thickness) {
   const std::size_t n_t = tri_.size();
@@ -64,12 +85,9 @@ void AreaConstraint::update_coefficients_with(const Particles& particles,
                              std::to_string(triangle_thickness.size()) +
                              " triangle thicknesses for " + std::to_string(n_t) +
                              " triangles (the term must be built on the scene's mesh)");
-  const double* ht = triangle_thickness.data();
-  for (std::size_t t = 0; t < n_t; ++t) {
-    // ht = h0A0 / A exactly as in update_coefficients(); A = 0 (or NaN) gives a non-finite ht
-    h_[t] = std::isfinite(ht[t]) ? ht[t] : h0_[t];
-    c_[t] = k_a_ * h_[t] / a0_[t];
-  }
+  // ht = h0A0 / A exactly as in update_coefficients(); A = 0 (or NaN) gives a non-finite ht
+  area_coefficients(n_t, k_a_, triangle_thickness.data(), h0_.data(), a0_.data(), h_.data(),
+                    c_.data());
 }
 
 double AreaConstraint::energy(const Positions& x) const {
@@ -83,21 +101,14 @@ double AreaConstraint::energy(const Positions& x) const {
   return e;
 }
 
-void AreaConstraint::add_forces(const Positions& xm, Positions& fm) const {
-  // f_k = -dU/dA (n x e_k)/(2|n|), dU/dA = k_a h_t (A - A0)/A0 = c_t (A - A0), A = |n|/2:
-  // f_k = -c_t (1/4 - A0/(2|n|)) (n x e_k). In blocks of `block` triangles: (1) the normals;
-  // (2) the factors on contiguous arrays (the square root and the division vectorize: their
-  // latency per triangle dominated the one-pass loop); (3) the scatter, with the edge vectors
-  // recomputed from the positions. The same operations in the same order as one pass: the forces
-  // are bitwise those of the one-pass loop.
+namespace {
+
+/// The add_forces loop (see AreaConstraint::add_forces) on raw arrays.
+MESOWALL_SIMD_BODY
+void area_forces_body(std::size_t n_t, const std::array<int, 3>* tr, const double* c,
+                      const double* a0, const double* x, double* f) {
   constexpr std::size_t block = 128;
   alignas(64) double bnx[block], bny[block], bnz[block], bk[block];
-  const double* x = xm.data();
-  double* f = fm.data();
-  const std::size_t n_t = tri_.size();
-  const double* c = c_.data();
-  const double* a0 = a0_.data();
-  const std::array<int, 3>* tr = tri_.data();
   for (std::size_t t0 = 0; t0 < n_t; t0 += block) {
     const std::size_t nb = std::min(block, n_t - t0);
     const std::array<int, 3>* tb = tr + t0;
@@ -135,6 +146,23 @@ void AreaConstraint::add_forces(const Positions& xm, Positions& fm) const {
       f[i2 + 2] += kk * (nx * ay - ny * ax);
     }
   }
+}
+
+MESOWALL_SIMD_KERNEL(area_forces, area_forces_body,
+                     (std::size_t n_t, const std::array<int, 3>* tr, const double* c,
+                      const double* a0, const double* x, double* f),
+                     (n_t, tr, c, a0, x, f))
+
+} // namespace
+
+void AreaConstraint::add_forces(const Positions& xm, Positions& fm) const {
+  // f_k = -dU/dA (n x e_k)/(2|n|), dU/dA = k_a h_t (A - A0)/A0 = c_t (A - A0), A = |n|/2:
+  // f_k = -c_t (1/4 - A0/(2|n|)) (n x e_k). In blocks of `block` triangles: (1) the normals;
+  // (2) the factors on contiguous arrays (the square root and the division vectorize: their
+  // latency per triangle dominated the one-pass loop); (3) the scatter, with the edge vectors
+  // recomputed from the positions. The same operations in the same order as one pass: the forces
+  // are bitwise those of the one-pass loop.
+  area_forces(tri_.size(), tri_.data(), c_.data(), a0_.data(), xm.data(), fm.data());
 }
 
 double AreaConstraint::stiffness_bound(const Positions& x) const {
