@@ -180,7 +180,6 @@ void VelocityVerlet::check_state() {
 
 void VelocityVerlet::initialize() {
   Particles& p = scene_.particles;
-  const Eigen::Index n = p.size();
   for (std::size_t g = 0; g < drives_.size(); ++g) {
     for (int c = 0; c < 3; ++c)
       vel_[g][c] =
