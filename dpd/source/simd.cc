@@ -6,7 +6,9 @@ namespace mesowall::dpd::simd {
 
 bool avx2_available() {
 #if MESOWALL_SIMD_HAVE_AVX2
-  static const bool ok = __builtin_cpu_supports("avx2");
+  // __builtin_cpu_init: this may run during static initialization (detail::use_avx2_flag),
+  // possibly before libgcc's own constructor has filled the CPU model
+  static const bool ok = (__builtin_cpu_init(), __builtin_cpu_supports("avx2"));
   return ok;
 #else
   return false;

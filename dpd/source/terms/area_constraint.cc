@@ -80,11 +80,8 @@ MESOWALL_SIMD_KERNEL(area_coefficients, area_coefficients_body,
 void AreaConstraint::update_coefficients_with(const Particles& particles,
                                               const Eigen::VectorXd& triangle_thickness) {
   const std::size_t n_t = tri_.size();
-  if (static_cast<std::size_t>(triangle_thickness.size()) != n_t)
-    throw std::runtime_error("AreaConstraint::update_coefficients_with: " +
-                             std::to_string(triangle_thickness.size()) +
-                             " triangle thicknesses for " + std::to_string(n_t) +
-                             " triangles (the term must be built on the scene's mesh)");
+  terms::check_triangle_thickness_count("AreaConstraint::update_coefficients_with",
+                                        triangle_thickness.size(), n_t);
   // ht = h0A0 / A exactly as in update_coefficients(); A = 0 (or NaN) gives a non-finite ht
   area_coefficients(n_t, k_a_, triangle_thickness.data(), h0_.data(), a0_.data(), h_.data(),
                     c_.data());

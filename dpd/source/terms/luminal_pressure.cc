@@ -93,11 +93,8 @@ MESOWALL_SIMD_KERNEL(pressure_ratios, pressure_ratios_body,
 void LuminalPressure::update_coefficients_with(const Particles& particles,
                                                const Eigen::VectorXd& triangle_thickness) {
   const std::size_t n_t = tri_.size();
-  if (static_cast<std::size_t>(triangle_thickness.size()) != n_t)
-    throw std::runtime_error("LuminalPressure::update_coefficients_with: " +
-                             std::to_string(triangle_thickness.size()) +
-                             " triangle thicknesses for " + std::to_string(n_t) +
-                             " triangles (the term must be built on the scene's mesh)");
+  terms::check_triangle_thickness_count("LuminalPressure::update_coefficients_with",
+                                        triangle_thickness.size(), n_t);
   // as freeze(): h_t = h0A0 / A_t is the thickness pass's value to the bit (2 h0A0 / |n| there)
   pressure_ratios(n_t, tri_.data(), particles.x.data(), triangle_thickness.data(), ratio_.data());
 }

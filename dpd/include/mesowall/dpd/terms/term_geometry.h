@@ -10,6 +10,8 @@
 
 #include <cmath>
 #include <cstddef>
+#include <stdexcept>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -148,5 +150,15 @@ class PullIndex {
   std::vector<int> start_;     ///< CSR offsets into slot3_
   std::vector<int> slot3_;     ///< 3 x slot, per particle in the scatter loop's order
 };
+
+/// Checks that ForceTerm::update_coefficients_with() got one thickness per triangle of the term
+/// (`who`: the calling function, for the message).
+inline void check_triangle_thickness_count(const char* who, Eigen::Index n_given,
+                                           std::size_t n_triangles) {
+  if (static_cast<std::size_t>(n_given) != n_triangles)
+    throw std::runtime_error(std::string(who) + ": " + std::to_string(n_given) +
+                             " triangle thicknesses for " + std::to_string(n_triangles) +
+                             " triangles (the term must be built on the scene's mesh)");
+}
 
 } // namespace mesowall::dpd::terms
