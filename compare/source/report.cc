@@ -273,19 +273,18 @@ ReportData collect_results(const std::string& dir, const std::vector<Case>& case
   }
   // Convergence studies written as CSV (ConvergenceStudy::to_table()).
   if (fs::exists(dir)) {
-    std::vector<fs::path> files;
-    for (const auto& e : fs::recursive_directory_iterator(dir))
-      if (e.is_regular_file() && e.path().extension() == ".csv" &&
-          e.path().filename().string().rfind("convergence_", 0) == 0)
-        files.push_back(e.path());
-    std::sort(files.begin(), files.end());
-    std::vector<fs::path> failed;
-    for (const auto& e : fs::directory_iterator(dir)) {
+    // one scan: the study CSVs and the lists of their failed runs (write_study's _failed.txt)
+    std::vector<fs::path> files, failed;
+    for (const auto& e : fs::recursive_directory_iterator(dir)) {
       const std::string n = e.path().filename().string();
-      if (e.is_regular_file() && n.rfind("convergence_", 0) == 0 && n.size() > 11 &&
-          n.compare(n.size() - 11, 11, "_failed.txt") == 0)
+      if (!e.is_regular_file() || n.rfind("convergence_", 0) != 0)
+        continue;
+      if (e.path().extension() == ".csv")
+        files.push_back(e.path());
+      else if (n.size() > 11 && n.compare(n.size() - 11, 11, "_failed.txt") == 0)
         failed.push_back(e.path());
     }
+    std::sort(files.begin(), files.end());
     std::sort(failed.begin(), failed.end());
     for (const auto& f : failed) {
       std::ifstream in(f);
