@@ -362,6 +362,7 @@ SolveReport NewtonSolver::solve(Scene& scene, const Constraints& constraints) {
   bool analyzed = false;
   bool force_shift = false; // the last exact Newton step failed its line search
   int n_retries = 0;
+  int n_short = 0; // accepted steps shorter than 1/50 in a row (stagnation shift)
   SparsityPattern last_pattern;
 
   for (int it = 1; it <= options_.max_iterations; ++it) {
@@ -575,6 +576,17 @@ SolveReport NewtonSolver::solve(Scene& scene, const Constraints& constraints) {
     }
     if (alpha == 1.0)
       mu *= 0.1;
+    // Stagnation shift (EquilibriumOptions::stagnation_steps): short steps in a row mean the
+    // (exact or lightly shifted) Newton direction is poor; a larger shift turns it toward the
+    // steepest descent of the residual.
+    if (alpha < 0.02) {
+      if (options_.stagnation_steps > 0 && ++n_short >= options_.stagnation_steps) {
+        mu = std::max(10.0 * mu, 1e-8 * diag_scale);
+        n_short = 0;
+      }
+    } else {
+      n_short = 0;
+    }
     if (mu < 1e-14 * diag_scale)
       mu = 0.0;
 
@@ -610,6 +622,7 @@ std::unique_ptr<EquilibriumSolver> make_equilibrium_solver(const SolverConfig& c
   EquilibriumOptions o;
   o.tolerance = config.force_tolerance;
   o.verbose = config.verbose;
+  o.stagnation_steps = config.stagnation_steps;
   switch (config.method) {
   case SolverConfig::Method::newton:
     o.max_iterations = std::min(config.max_iterations, 200);

@@ -84,6 +84,8 @@ struct SolverConfig {
   std::uint64_t seed = 1;         ///< random streams
   int n_threads = 1;
   bool verbose = false; ///< progress lines on stderr
+  /// Newton: short steps in a row before the stagnation shift (EquilibriumOptions); 0: never.
+  int stagnation_steps = 2;
 };
 
 /// Everything needed to build and run one DPD scene.

@@ -49,6 +49,13 @@ struct EquilibriumOptions {
   /// fails. This converges to equilibria that are saddle points of the energy (docs/
   /// dpd-quasi-static.md: the open alpha = 40/50 deg tubes, whose matrix is in axial compression).
   bool allow_saddle = true;
+  /// Newton: stagnation shift. After this many accepted steps in a row whose line search had to
+  /// shorten the step below 1/50, the Levenberg-Marquardt shift is raised (to 10 times its value,
+  /// at least 1e-8 of the largest diagonal entry of the tangent); it relaxes again by 10 after
+  /// every full step. Without it Newton crawled on indefinite tangents (the 10-per-ring table-1
+  /// tube from the stress-free state: hundreds of iterations at steps of 1e-2..1e-5, no
+  /// equilibrium at 2 kPa; docs/dpd-quasi-static.md). 0: never.
+  int stagnation_steps = 2;
 };
 
 /// Drives a scene to equilibrium at its current loads; fixed DOFs keep their values in x.
