@@ -291,9 +291,10 @@ const std::vector<EntryDef>& entry_table() {
       {"dpd", "matrix curvature difference stiffness", "0", Q(Dim::energy, 0, inf, true),
        "stabiliser D against wrinkling of the matrix surface that leaves homogeneous states "
        "untouched (mN*mm, not in the paper; 0: term absent; docs/dpd-engine.md)"},
-      {"dpd", "fibre end rows", "end planes", S("end planes|lattice"),
-       "tube: first and last fibre rows moved onto the end planes, or kept at their lattice "
-       "positions inside the tube (docs/meshes.md)"},
+      {"dpd", "fibre end rows", "end planes", S("end planes|lattice|cut"),
+       "tube: first and last fibre rows moved onto the end planes, kept at their lattice "
+       "positions inside the tube, or kept there with every fibre continued to the end plane "
+       "(cut; docs/meshes.md)"},
       {"dpd", "solver", "newton", S("newton|fire|verlet"), "quasi-static method"},
       {"dpd", "force tolerance", "1e-8", Q(Dim::none, 0, 1, false),
        "relative force residual max|f_i| / max|applied f_i|"},
@@ -619,9 +620,10 @@ Case to_case(dealii::ParameterHandler& prm, const Locations& loc, const std::str
     c.dpd.k_mf = v == "default" ? -1.0 : parse_quantity(v, Dim::stiffness);
   }
   {
-    c.dpd.fibre_end_rows = get("dpd", "fibre end rows") == "lattice"
-                               ? dpd::FibreConfig::EndRows::lattice
-                               : dpd::FibreConfig::EndRows::on_end_planes;
+    const std::string v = get("dpd", "fibre end rows");
+    c.dpd.fibre_end_rows = v == "lattice" ? dpd::FibreConfig::EndRows::lattice
+                           : v == "cut"   ? dpd::FibreConfig::EndRows::cut
+                                          : dpd::FibreConfig::EndRows::on_end_planes;
   }
   {
     const std::string m = get("dpd", "solver");

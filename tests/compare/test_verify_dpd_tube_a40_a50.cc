@@ -1,14 +1,13 @@
 /// @file test_verify_dpd_tube_a40_a50.cc
 /// @brief Table-1 tubes at alpha = 40 and 50 deg, paper resolution, with the cases' matrix
-/// curvature-difference stabiliser and fibre rows at their lattice positions
-/// (cases/tube_a40_*.prm, tube_a50_*.prm; docs/dpd-engine.md "Matrix curvature difference"):
-/// the DPD run reaches 20 kPa at every load step, lambda_theta within 1 % and lambda_z within
-/// 2.5 % of the GOH membrane (neo_hookean, both angles) or of its Cauchy-Born membrane (wlc_pow,
-/// alpha = 50 deg): the issue-4 goals at the paper's resolution. And the stabiliser is bias-free:
+/// curvature-difference stabiliser and fibre rows at their lattice positions, each fibre cut at
+/// the end planes (cases/tube_a40_*.prm, tube_a50_*.prm; docs/dpd-engine.md "Matrix curvature
+/// difference", docs/meshes.md "Fibre end rows"): the DPD run reaches 20 kPa at every load step,
+/// lambda_theta within 1 % and lambda_z within 2.5 % of the GOH membrane (neo_hookean) or of its
+/// Cauchy-Born membrane (wlc_pow), both angles: the issue-4 goals at the paper's resolution. And the stabiliser is bias-free:
 /// on the alpha = 30 deg tube, which is stable without it, adding it with the same stiffness
 /// changes neither stretch by more than 0.1 % (the hinge bending term of 5 mN*mm moved lambda_z
-/// by -27 %). wlc_pow at alpha = 40 deg (not met): test_gap_verify_dpd_tube_a40_a50.cc; 4x the
-/// particles: test_long_verify_dpd.cc. About 2 s CPU per case.
+/// by -27 %). 4x the particles: test_long_verify_dpd.cc. About 2 s CPU per case.
 
 #include "verify_support.h"
 
@@ -22,7 +21,7 @@ void check_against_reference(const std::string& name) {
   const Model reference = dpd_reference(c);
   ASSERT_GT(c.dpd.curvature_difference_stiffness, 0.0)
       << name << ": the case should enable the curvature-difference stabiliser";
-  EXPECT_EQ(c.dpd.fibre_end_rows, dpd::FibreConfig::EndRows::lattice) << name;
+  EXPECT_EQ(c.dpd.fibre_end_rows, dpd::FibreConfig::EndRows::cut) << name;
   ASSERT_EQ(c.dpd.bending_stiffness, 0.0) << name << ": no hinge bending (it biases lambda_z)";
   const ModelResult dpd = run_ok(c, Model::dpd), ref = run_ok(c, reference);
   // every load step converged: one row per step of the load path, the last at 20 kPa
@@ -43,6 +42,9 @@ TEST(VerifyDpdTubeA40A50, Alpha50NeoHookeanWithinTheGoalsOfTheGohMembrane) {
   check_against_reference("tube_a50_neo_hookean");
 }
 
+TEST(VerifyDpdTubeA40A50, Alpha40WlcPowWithinTheGoalsOfItsCauchyBornMembrane) {
+  check_against_reference("tube_a40_wlc_pow");
+}
 TEST(VerifyDpdTubeA40A50, Alpha50WlcPowWithinTheGoalsOfItsCauchyBornMembrane) {
   check_against_reference("tube_a50_wlc_pow");
 }

@@ -357,3 +357,53 @@ TEST(MeshTube, LatticeEndRowsKeepEveryBondExactInsideTheTube) {
     }
   }
 }
+
+// EndRows::cut: the lattice rows of EndRows::lattice, and every fibre continued from the last
+// row to the end plane in a bond of the same direction and width. So each fibre spans the tube
+// exactly: the flat lengths of a family's bonds sum to n_around L / cos(alpha) (n_around fibres of
+// the family, each of length L / cos(alpha)), and the fibre volume is that of a wall fully covered
+// by fibres (lattice: short by the two end strips).
+TEST(MeshTube, CutEndRowsContinueEveryFibreToTheEndPlanes) {
+  const GeometryConfig g0 = table1_tube();
+  for (int level : {0, 1}) {
+    GeometryConfig g = g0;
+    g.refinement = level;
+    for (double alpha : {50.0, 40.0}) {
+      FibreConfig f = fibres(alpha, alpha == 40.0 ? 1.440 : 1.485);
+      f.end_rows = FibreConfig::EndRows::cut;
+      FibreConfig fl = f;
+      fl.end_rows = FibreConfig::EndRows::lattice;
+      const FlatWall w = make_tube_flat(g, f), wl = make_tube_flat(g, fl);
+      const TubeLattice t = tube_lattice(g);
+      const TubeFibres tf = tube_fibres(g, f);
+      const double a = alpha * pi / 180.0;
+      ASSERT_GT(tf.offset, 0.0); // not a whole number of rows: there is something to cut
+      const int n_m = w.mesh.n_matrix_particles();
+      EXPECT_EQ(w.n_clamped, 0);
+      // the lattice's particles plus one per fibre and end (2 families x n_around x 2 ends)
+      EXPECT_EQ(w.mesh.n_fibre_particles(), wl.mesh.n_fibre_particles() + 4 * tf.n_around);
+      int on_planes = 0;
+      for (int k = 0; k < w.mesh.n_fibre_particles(); ++k) {
+        const double z = w.mesh.X0(2, n_m + k);
+        EXPECT_GE(z, 0.0);
+        EXPECT_LE(z, t.length);
+        on_planes += z == 0.0 || z == t.length;
+      }
+      EXPECT_EQ(on_planes, 4 * tf.n_around);
+      for (const auto& family : w.mesh.topology.fibre_families) {
+        double length = 0.0;
+        for (const auto& b : family.bonds) {
+          Eigen::Vector2d d = w.fibre_uv[static_cast<std::size_t>(b[1] - n_m)] -
+                              w.fibre_uv[static_cast<std::size_t>(b[0] - n_m)];
+          d.x() -= t.circumference * std::round(d.x() / t.circumference);
+          EXPECT_NEAR(std::abs(d.x()) / std::abs(d.y()), std::tan(a), 1e-9) << "bond turned";
+          length += d.norm();
+        }
+        EXPECT_NEAR(length, tf.n_around * t.length / std::cos(a), 1e-9 * length) << family.name;
+      }
+      if (level == 0)
+        std::printf("table 1, alpha %2.0f, cut end rows: %d fibre particles (lattice %d)\n",
+                    alpha, w.mesh.n_fibre_particles(), wl.mesh.n_fibre_particles());
+    }
+  }
+}

@@ -47,8 +47,11 @@ struct FibreConfig {
   /// tube length. on_end_planes: moved axially onto the end planes (the end groups hold fibre
   /// particles, needed for a prescribed stretch or axial force; the end-row bonds change angle);
   /// lattice: every row at its lattice position, as many whole row spacings as fit inside the
-  /// tube, centred (all bonds exact; the end strips of the matrix carry no fibre).
-  enum class EndRows { on_end_planes, lattice };
+  /// tube, centred (all bonds exact; the end strips of the matrix carry no fibre); cut: the
+  /// lattice rows, and every fibre continued from the last row to the end plane, where it ends in
+  /// a fibre particle of its own (a partial bond of the same direction and width: no matrix strip
+  /// without fibres, no bond turned; docs/meshes.md).
+  enum class EndRows { on_end_planes, lattice, cut };
   EndRows end_rows = EndRows::on_end_planes;
 };
 
