@@ -316,14 +316,25 @@ TEST(MeshTube, RejectsInvalidInput) {
 // EndRows::lattice: every fibre row at its lattice position (no end-row bond turned), as many
 // whole row spacings of the level as fit inside the tube, centred; the same lattice as the
 // default except at the ends, and the end groups hold matrix particles only.
-TEST(MeshTube, LatticeEndRowsKeepEveryBondExactInsideTheTube) {
-  const GeometryConfig g0 = table1_tube();
+/// Calls check(level, alpha, g, f) for the table-1 tube at refinement levels 0 and 1 and
+/// alpha = 50, 40 deg (the table's diamond sides) with the given end rows.
+template <class Check>
+void for_each_table1_tube(FibreConfig::EndRows rows, Check check) {
   for (int level : {0, 1}) {
-    GeometryConfig g = g0;
+    GeometryConfig g = table1_tube();
     g.refinement = level;
     for (double alpha : {50.0, 40.0}) {
       FibreConfig f = fibres(alpha, alpha == 40.0 ? 1.440 : 1.485);
-      f.end_rows = FibreConfig::EndRows::lattice;
+      f.end_rows = rows;
+      check(level, alpha, g, f);
+    }
+  }
+}
+
+TEST(MeshTube, LatticeEndRowsKeepEveryBondExactInsideTheTube) {
+  for_each_table1_tube(FibreConfig::EndRows::lattice, [](int level, double alpha,
+                                                         const GeometryConfig& g,
+                                                         const FibreConfig& f) {
       const FlatWall w = make_tube_flat(g, f);
       const TubeLattice t = tube_lattice(g);
       const TubeFibres tf = tube_fibres(g, f);
@@ -354,8 +365,7 @@ TEST(MeshTube, LatticeEndRowsKeepEveryBondExactInsideTheTube) {
         std::printf("table 1, alpha %2.0f, lattice end rows: %d fibre particles, %d rows, end "
                     "strips %.4f mm\n",
                     alpha, w.mesh.n_fibre_particles(), tf.n_rows, tf.offset);
-    }
-  }
+  });
 }
 
 // EndRows::cut: the lattice rows of EndRows::lattice, and every fibre continued from the last
@@ -364,13 +374,9 @@ TEST(MeshTube, LatticeEndRowsKeepEveryBondExactInsideTheTube) {
 // the family, each of length L / cos(alpha)), and the fibre volume is that of a wall fully covered
 // by fibres (lattice: short by the two end strips).
 TEST(MeshTube, CutEndRowsContinueEveryFibreToTheEndPlanes) {
-  const GeometryConfig g0 = table1_tube();
-  for (int level : {0, 1}) {
-    GeometryConfig g = g0;
-    g.refinement = level;
-    for (double alpha : {50.0, 40.0}) {
-      FibreConfig f = fibres(alpha, alpha == 40.0 ? 1.440 : 1.485);
-      f.end_rows = FibreConfig::EndRows::cut;
+  for_each_table1_tube(FibreConfig::EndRows::cut, [](int level, double alpha,
+                                                     const GeometryConfig& g,
+                                                     const FibreConfig& f) {
       FibreConfig fl = f;
       fl.end_rows = FibreConfig::EndRows::lattice;
       const FlatWall w = make_tube_flat(g, f), wl = make_tube_flat(g, fl);
@@ -404,6 +410,5 @@ TEST(MeshTube, CutEndRowsContinueEveryFibreToTheEndPlanes) {
       if (level == 0)
         std::printf("table 1, alpha %2.0f, cut end rows: %d fibre particles (lattice %d)\n",
                     alpha, w.mesh.n_fibre_particles(), wl.mesh.n_fibre_particles());
-    }
-  }
+  });
 }
