@@ -13,6 +13,7 @@
 #include <map>
 #include <string>
 #include <utility>
+#include <vector>
 
 namespace mesowall::dpd::test {
 
@@ -72,6 +73,14 @@ inline SceneConfig two_fibre_scene(const std::string& name, const GeometryConfig
   c.solver.method = SolverConfig::Method::newton;
   c.solver.force_tolerance = 1e-8;
   return c;
+}
+
+/// Load path 0, dP, 2 dP, ..., n dP (kPa) of luminal pressure, open ends.
+inline std::vector<LoadStep> pressure_ramp(int n, double dP_kPa) {
+  std::vector<LoadStep> path(static_cast<std::size_t>(n) + 1);
+  for (int k = 0; k <= n; ++k)
+    path[static_cast<std::size_t>(k)].pressure_kPa = dP_kPa * k;
+  return path;
 }
 
 /// The table-1 alpha = 30° tube scene (requested diamond side 1.484 mm, the table's for 30°).

@@ -20,11 +20,7 @@ SceneConfig coarse_table1_tube(int stagnation_steps) {
                                         MatrixConfig::Model::neo_hookean);
   c.solver.max_iterations = 200;
   c.solver.stagnation_steps = stagnation_steps;
-  for (int k = 0; k <= 10; ++k) {
-    LoadStep s;
-    s.pressure_kPa = 2.0 * k;
-    c.load_path.push_back(s);
-  }
+  c.load_path = test::pressure_ramp(10, 2.0);
   return c;
 }
 
@@ -63,11 +59,7 @@ TEST(NewtonStagnationShift, LeavesThePaperTubeSweepUnchanged) {
   // Paper mesh: no step stagnates, so the option changes neither the iterations nor the state.
   SceneConfig c = test::table1_tube("paper_tube", MatrixConfig::Model::neo_hookean);
   c.solver.max_iterations = 200;
-  for (int k = 0; k <= 4; ++k) {
-    LoadStep s;
-    s.pressure_kPa = 1.0 * k;
-    c.load_path.push_back(s);
-  }
+  c.load_path = test::pressure_ramp(4, 1.0);
   SceneConfig off = c;
   off.solver.stagnation_steps = 0;
   const DpdRun a = run_quasi_static(c), b = run_quasi_static(off);
