@@ -5,3 +5,17 @@ foreach(src ${MESOWALL_BENCHES})
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE mesowall_dpd mesowall_continuum benchmark::benchmark)
 endforeach()
+
+# The linear-solver study of Newton's tangent (bench/study_newton_linear.cc): SuiteSparse
+# (UMFPACK, CHOLMOD) through Eigen's support modules.
+find_path(MESOWALL_SUITESPARSE_INCLUDE umfpack.h PATH_SUFFIXES suitesparse)
+find_library(MESOWALL_UMFPACK_LIB umfpack)
+find_library(MESOWALL_CHOLMOD_LIB cholmod)
+find_library(MESOWALL_SSCONFIG_LIB suitesparseconfig)
+if(MESOWALL_SUITESPARSE_INCLUDE AND MESOWALL_UMFPACK_LIB AND MESOWALL_CHOLMOD_LIB)
+  add_executable(study_newton_linear study_newton_linear.cc)
+  target_include_directories(study_newton_linear PRIVATE ${MESOWALL_SUITESPARSE_INCLUDE})
+  target_link_libraries(study_newton_linear PRIVATE mesowall_compare ${MESOWALL_UMFPACK_LIB}
+                        ${MESOWALL_CHOLMOD_LIB} ${MESOWALL_SSCONFIG_LIB})
+  mesowall_use_dealii(study_newton_linear)
+endif()

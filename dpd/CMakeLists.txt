@@ -3,6 +3,16 @@ file(GLOB_RECURSE MESOWALL_DPD_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_
 add_library(mesowall_dpd STATIC ${MESOWALL_DPD_SOURCES})
 target_include_directories(mesowall_dpd PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(mesowall_dpd PUBLIC mesowall_common Eigen3::Eigen Threads::Threads)
+# SuiteSparse CHOLMOD and UMFPACK (Debian libsuitesparse-dev; METIS through them): the sparse
+# factorizations of Newton's tangent (solvers/sparse_direct.h). Private: no SuiteSparse header is
+# in dpd's public headers.
+find_path(MESOWALL_SUITESPARSE_INCLUDE umfpack.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(MESOWALL_UMFPACK_LIB umfpack REQUIRED)
+find_library(MESOWALL_CHOLMOD_LIB cholmod REQUIRED)
+find_library(MESOWALL_SSCONFIG_LIB suitesparseconfig REQUIRED)
+target_include_directories(mesowall_dpd PRIVATE ${MESOWALL_SUITESPARSE_INCLUDE})
+target_link_libraries(mesowall_dpd PRIVATE ${MESOWALL_UMFPACK_LIB} ${MESOWALL_CHOLMOD_LIB}
+                      ${MESOWALL_SSCONFIG_LIB})
 # Floating-point semantics of the force loops (docs/dpd-engine.md "Speed"): -fno-math-errno (std::sqrt
 # sets no errno) and -fno-trapping-math (no code here reads FP exception flags; clang's default)
 # let the compiler vectorize the square roots, divisions and selects of the per-bond loops (SSE2,

@@ -1,11 +1,11 @@
 #include <mesowall/dpd/solvers/equilibrium.h>
+#include <mesowall/dpd/solvers/sparse_direct.h>
 
 #include <mesowall/dpd/terms/luminal_pressure.h>
 #include <mesowall/dpd/terms/term_geometry.h>
 
 #include <Eigen/OrderingMethods>
 #include <Eigen/SparseCholesky>
-#include <Eigen/SparseLU>
 
 #include <algorithm>
 #include <cmath>
@@ -306,18 +306,37 @@ class CoefficientCoupling {
 } // namespace
 
 struct NewtonSolver::Factorization {
-  Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> lu;
-  SparsityPattern pattern; // of the last analyzePattern
-  bool analyzed = false;
-  bool valid = false;        // lu is a successful factorization of dimension dof_of_free.size()
+  explicit Factorization(SolverConfig::LinearSolver kind)
+      : kept(make_sparse_factorization(kind)) {}
+  /// The factorization of the options' kind; an inexact one (the symmetric part's Cholesky) is
+  /// backed by an exact LU where GMRES fails with it.
+  std::unique_ptr<SparseFactorization> kept;
+  std::unique_ptr<SparseFactorization> exact_lu; // created on first need
+  SparseFactorization* current = nullptr;       // the one GMRES is preconditioned with
+  SparsityPattern pattern, exact_pattern;       // of the last analyze() of each
+  bool kept_analyzed = false, exact_analyzed = false;
+  bool valid = false;        // current is a successful factorization of dimension dof_of_free
   bool stale = false;        // GMRES needed many iterations with it: refactor at the next use
   std::vector<int> dof_of_free; // the free DOFs it was computed for
 };
 
+namespace {
+/// Analyzes (if the pattern changed) and factorizes k with f; false if the factorization failed.
+template <class M>
+bool refactor(SparseFactorization& f, SparsityPattern& pattern, bool& analyzed, const M& k) {
+  if (!analyzed || !pattern.matches(k)) {
+    f.analyze(k);
+    analyzed = true;
+    pattern.assign(k);
+  }
+  return f.factorize(k);
+}
+} // namespace
+
 SolveReport NewtonSolver::solve(Scene& scene, const Constraints& constraints) {
   using SpMat = Eigen::SparseMatrix<double>;
   if (!factorization_)
-    factorization_ = std::make_shared<Factorization>();
+    factorization_ = std::make_shared<Factorization>(options_.linear_solver);
   Factorization& fac = *factorization_;
   SolveReport report;
   Particles& p = scene.particles;
@@ -443,28 +462,50 @@ SolveReport NewtonSolver::solve(Scene& scene, const Constraints& constraints) {
         bool ok = false;
         if (fac.valid && !fac.stale && fac.dof_of_free == dof_of_free) {
           int n_it = 0;
-          ok = gmres(apply_k, fac.lu, rhs, dx, linear_tolerance, 20, 20, &n_it) &&
+          ok = gmres(apply_k, *fac.current, rhs, dx, linear_tolerance, 20, 20, &n_it) &&
                (plain || dx.dot(rhs) > 0.0);
           report.n_linear_iterations += n_it;
           if (n_it > 12)
             fac.stale = true;
         }
-        if (!ok) {
-          if (!fac.analyzed || !fac.pattern.matches(Ks)) {
-            fac.lu.analyzePattern(Ks);
-            fac.analyzed = true;
-            fac.pattern.assign(Ks);
-          }
-          fac.lu.factorize(Ks);
+        if (!ok && !fac.kept->exact()) {
+          // A fresh factorization of the symmetric part, then GMRES on the tangent with it.
+          fac.valid = refactor(*fac.kept, fac.pattern, fac.kept_analyzed, Ks);
           ++report.n_factorizations;
-          fac.valid = fac.lu.info() == Eigen::Success;
+          fac.current = fac.kept.get();
           fac.stale = false;
           fac.dof_of_free = dof_of_free;
           if (fac.valid) {
-            dx = fac.lu.solve(rhs);
+            int n_it = 0;
+            ok = gmres(apply_k, *fac.current, rhs, dx, linear_tolerance, 40, 40, &n_it) &&
+                 (plain || dx.dot(rhs) > 0.0);
+            report.n_linear_iterations += n_it;
+            if (n_it > 12)
+              fac.stale = true;
+          }
+        }
+        if (!ok) {
+          // A fresh exact LU of the tangent, whose solve is the step.
+          SparseFactorization* lu = fac.kept.get();
+          SparsityPattern* pattern = &fac.pattern;
+          bool* analyzed_lu = &fac.kept_analyzed;
+          if (!lu->exact()) {
+            if (!fac.exact_lu)
+              fac.exact_lu = make_sparse_factorization(SolverConfig::LinearSolver::umfpack);
+            lu = fac.exact_lu.get();
+            pattern = &fac.exact_pattern;
+            analyzed_lu = &fac.exact_analyzed;
+          }
+          fac.valid = refactor(*lu, *pattern, *analyzed_lu, Ks);
+          ++report.n_factorizations;
+          fac.current = lu;
+          fac.stale = false;
+          fac.dof_of_free = dof_of_free;
+          if (fac.valid) {
+            dx = lu->solve(rhs);
             ok = dx.allFinite() && (plain || dx.dot(rhs) > 0.0);
             if (ok)
-              refine(fac.lu);
+              refine(*lu);
           }
         }
         if (ok) {
@@ -623,6 +664,7 @@ std::unique_ptr<EquilibriumSolver> make_equilibrium_solver(const SolverConfig& c
   o.tolerance = config.force_tolerance;
   o.verbose = config.verbose;
   o.stagnation_steps = config.stagnation_steps;
+  o.linear_solver = config.linear_solver;
   switch (config.method) {
   case SolverConfig::Method::newton:
     o.max_iterations = std::min(config.max_iterations, 200);

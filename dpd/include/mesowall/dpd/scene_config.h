@@ -78,7 +78,13 @@ struct LoadStep {
 /// How equilibrium (or dynamics) is computed.
 struct SolverConfig {
   enum class Method { newton, fire, verlet };
+  /// Newton: the factorization of the tangent (solvers/sparse_direct.h). cholmod: supernodal
+  /// Cholesky of its symmetric part (CHOLMOD, METIS) as GMRES's preconditioner, with the LU of
+  /// umfpack where GMRES fails; umfpack: SuiteSparse UMFPACK LU, METIS ordering; eigen_lu: Eigen's
+  /// SparseLU, COLAMD ordering.
+  enum class LinearSolver { cholmod, umfpack, eigen_lu };
   Method method = Method::newton;
+  LinearSolver linear_solver = LinearSolver::umfpack;
   double force_tolerance = 1e-8;  ///< relative force residual: max |f_i| / max |applied f_i|
   int max_iterations = 20000;     ///< per load step
   double dissipation_gamma = 0.0; ///< DPD dissipative coefficient (mN s/mm); 0: off

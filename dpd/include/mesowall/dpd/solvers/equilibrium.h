@@ -56,6 +56,8 @@ struct EquilibriumOptions {
   /// tube from the stress-free state: hundreds of iterations at steps of 1e-2..1e-5, no
   /// equilibrium at 2 kPa; docs/dpd-quasi-static.md). 0: never.
   int stagnation_steps = 2;
+  /// Newton: the sparse LU of non-symmetric tangents (solvers/sparse_direct.h).
+  SolverConfig::LinearSolver linear_solver = SolverConfig::LinearSolver::umfpack;
 };
 
 /// Drives a scene to equilibrium at its current loads; fixed DOFs keep their values in x.
@@ -82,7 +84,8 @@ class EquilibriumSolver {
 /// nothing), plus the derivative of the state-dependent coefficients (matrix-free, central
 /// differences; newton.cc CoefficientCoupling). The follower pressure load stiffness is included
 /// in full (non-symmetric) unless options.full_pressure_jacobian is false (then its symmetric
-/// part). Non-symmetric tangents: GMRES preconditioned by the last sparse LU (COLAMD), kept across
+/// part). Non-symmetric tangents: GMRES preconditioned by the last sparse LU (SparseDirectLU:
+/// UMFPACK with METIS nested dissection by default), kept across
 /// iterations and solves, a fresh LU when GMRES fails; symmetric ones: SimplicialLDLT (with GMRES
 /// on the coupled tangent when coefficients take part). If the factorization fails or (shifted
 /// case) D has a non-positive entry, a diagonal shift mu I is added and increased tenfold
