@@ -19,3 +19,7 @@ if(MESOWALL_SUITESPARSE_INCLUDE AND MESOWALL_UMFPACK_LIB AND MESOWALL_CHOLMOD_LI
                         ${MESOWALL_CHOLMOD_LIB} ${MESOWALL_SSCONFIG_LIB})
   mesowall_use_dealii(study_newton_linear)
 endif()
+
+# The mesowall side of the LAMMPS peer benchmark (bench/peer_lammps.sh).
+add_executable(peer_sheet peer_sheet.cc)
+target_link_libraries(peer_sheet PRIVATE mesowall_dpd)

@@ -11,6 +11,7 @@
 ///
 /// Usage: study_newton_linear [max_level=4] [candidates=all (comma-separated names)] [min_level=0]
 ///        study_newton_linear sweep LEVEL [cholmod|umfpack|eigen_lu]   (the case's whole sweep)
+///        study_newton_linear scene LEVEL   (memory of the scene alone, per particle)
 /// The case file: $STUDY_CASE, default cases/tube_a30_neo_hookean.prm (run from the source root).
 
 #include <mesowall/compare/case.h>
@@ -350,9 +351,28 @@ int sweep(int level, const std::string& solver) {
   return run.completed ? 0 : 1;
 }
 
+/// Memory of the scene alone (what the explicit step holds): resident set added by building the
+/// case's scene at one level and evaluating its forces once, per particle.
+int scene_memory(int level) {
+  const long rss0 = status_kb("VmRSS:");
+  const double t0 = Clock::now();
+  Scene scene = build_scene(tube_config(level));
+  scene.update_state();
+  scene.compute_forces();
+  const double t = Clock::now() - t0;
+  const long rss = status_kb("VmRSS:");
+  std::printf("scene level %d particles %ld build_and_forces_cpu_s %.3f added_MB %.1f "
+              "kB_per_particle %.3f\n",
+              level, static_cast<long>(scene.particles.size()), t, (rss - rss0) / 1024.0,
+              static_cast<double>(rss - rss0) / scene.particles.size());
+  return 0;
+}
+
 int main(int argc, char** argv) {
   if (const char* f = std::getenv("STUDY_CASE"))
     case_file = f;
+  if (argc > 1 && std::string(argv[1]) == "scene")
+    return scene_memory(argc > 2 ? std::stoi(argv[2]) : 0);
   if (argc > 1 && std::string(argv[1]) == "sweep")
     return sweep(argc > 2 ? std::stoi(argv[2]) : 0, argc > 3 ? argv[3] : "umfpack");
   const int max_level = argc > 1 ? std::stoi(argv[1]) : 4;
