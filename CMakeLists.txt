@@ -15,6 +15,14 @@ if(MESOWALL_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${MESOWALL_CCACHE})
 endif()
 
+# LLVM's linker when present: the deal.II link line names hundreds of Trilinos libraries, which
+# GNU ld takes ~20 s of CPU per executable to resolve and lld well under 1 s (same executables).
+find_program(MESOWALL_LLD ld.lld)
+option(MESOWALL_USE_LLD "Link with lld when it is installed" ON)
+if(MESOWALL_USE_LLD AND MESOWALL_LLD)
+  add_link_options(-fuse-ld=lld)
+endif()
+
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
