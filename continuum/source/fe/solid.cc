@@ -85,7 +85,7 @@ struct Scratch {
       : fe_values(mapping, fe, q, update_gradients | update_JxW_values | update_quadrature_points)
       , fe_face_values(mapping, fe, qf,
                        update_values | update_gradients | update_normal_vectors |
-                           update_JxW_values) {}
+                           update_JxW_values | update_quadrature_points) {}
   Scratch(const Scratch& s)
       : fe_values(s.fe_values.get_mapping(), s.fe_values.get_fe(), s.fe_values.get_quadrature(),
                   s.fe_values.get_update_flags())
@@ -387,6 +387,26 @@ void Solid::Impl::local(const typename DoFHandler<3>::active_cell_iterator& cell
       if (!cell->face(f)->at_boundary())
         continue;
       const int id = cell->face(f)->boundary_id();
+      if (id == boundary.surface_id && boundary.surface_law) {
+        s.fe_face_values.reinit(cell, f);
+        for (unsigned q = 0; q < face_quadrature.size(); ++q) {
+          const double jxw = s.fe_face_values.JxW(q);
+          Tensor<1, 3> uq, t;
+          Tensor<2, 3> dt;
+          for (unsigned i = 0; i < n; ++i)
+            uq[comp[i]] += ul[i] * s.fe_face_values.shape_value(i, q);
+          boundary.surface_law(surface_key(ci, f, q, face_quadrature.size()),
+                               s.fe_face_values.quadrature_point(q), jxw, uq, t, dt);
+          for (unsigned i = 0; i < n; ++i) {
+            const double phi_i = s.fe_face_values.shape_value(i, q) * jxw;
+            Rl(i) -= t[comp[i]] * phi_i;
+            if (with_matrix)
+              for (unsigned j = 0; j < n; ++j)
+                Kc(i, j) -= dt[comp[i]][comp[j]] * phi_i * s.fe_face_values.shape_value(j, q);
+          }
+        }
+        continue;
+      }
       bool is_p = false;
       for (int pid : boundary.pressure)
         is_p = is_p || (pid == id);

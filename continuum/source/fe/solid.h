@@ -39,7 +39,23 @@ struct SolidBoundary {
   int axial_top = -1;
   int axial_bottom = -1;
   double axial_length = 1.0;
+  /// Displacement-dependent reference traction on the faces of `surface_id` (a cohesive
+  /// interface against a symmetry plane): law(key, X, da, u, t, dt_du) returns the traction t on
+  /// the body per reference area at the face quadrature point `key` (surface_key()), reference
+  /// point X with area weight da and displacement u, and its derivative. Called concurrently for
+  /// distinct keys; the last call per key belongs to the state newton() returns.
+  int surface_id = -1;
+  std::function<void(std::size_t key, const dealii::Point<3>& X, double da,
+                     const dealii::Tensor<1, 3>& u, dealii::Tensor<1, 3>& t,
+                     dealii::Tensor<2, 3>& dt_du)>
+      surface_law;
 };
+
+/// Key of face quadrature point q of face f of the active cell with index `cell` (n_face_q
+/// points per face): the index into per-point history arrays of a surface law.
+inline std::size_t surface_key(unsigned cell, unsigned f, unsigned q, unsigned n_face_q) {
+  return (std::size_t(cell) * 6 + f) * n_face_q + q;
+}
 
 /// Fibre directions (Cartesian) at a reference point.
 using FibreField = std::function<std::vector<Eigen::Vector3d>(const dealii::Point<3>&)>;
