@@ -2,6 +2,7 @@
 # Installs the Debian 12 packages mesowall needs (as root), only if something is missing.
 set -euo pipefail
 pkgs=(build-essential cmake libdeal.ii-dev libeigen3-dev libgtest-dev googletest libbenchmark-dev
+      nlohmann-json3-dev
       python3-matplotlib python3-numpy)
 missing=()
 for p in "${pkgs[@]}"; do

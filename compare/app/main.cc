@@ -1,7 +1,7 @@
 /// @file main.cc
 /// @brief The mesowall program: MPI (for the deal.II FE), then the sub-commands of cli.h.
 
-#include "mesowall/compare/cli.h"
+#include "mesowall/compare/app/cli.h"
 
 #include <deal.II/base/mpi.h>
 

@@ -5,8 +5,8 @@
 #include "mesowall/compare/cauchy_born.h"
 #include "mesowall/compare/convergence.h"
 #include "mesowall/compare/metrics.h"
-#include "mesowall/compare/report.h"
-#include "mesowall/compare/runner.h"
+#include "mesowall/compare/report/report.h"
+#include "mesowall/compare/pipeline/model_run.h"
 
 #include <algorithm>
 #include <chrono>

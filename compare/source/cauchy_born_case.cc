@@ -2,7 +2,7 @@
 /// @brief The membrane equations of a case with any membrane law (GOH or Cauchy-Born).
 
 #include "mesowall/compare/cauchy_born.h"
-#include "mesowall/compare/runner.h"
+#include "mesowall/compare/pipeline/output_contract.h"
 
 #include <stdexcept>
 
@@ -16,7 +16,7 @@ continuum::GohMembraneLaw goh_membrane_law(const Case& c) {
 
 Table case_membrane_table(const Case& c, const continuum::MembraneLaw& law) {
   // The same sweeps and the same output contract as the runner's membrane and cauchy_born models
-  // (runner.cc): axial-force loads are end-ring forces of the open tube, as in the DPD run; the
+  // (pipeline/reference_adapters.cc): axial-force loads are end-ring forces of the open tube, as in the DPD run; the
   // reported axial force is made the closed-vessel one by to_output_contract() when the case asks.
   const double H = c.geometry.thickness;
   Table t;

@@ -4,7 +4,7 @@
 #include "mesowall/compare/convergence.h"
 
 #include "mesowall/compare/cauchy_born.h"
-#include "mesowall/compare/summary.h"
+#include "mesowall/compare/pipeline/outputs.h"
 
 #include <algorithm>
 #include <cmath>

@@ -5,9 +5,9 @@
 /// sequential run_case() and reuses runs whose inputs are equal.
 
 #include "mesowall/compare/case_parser.h"
-#include "mesowall/compare/cli.h"
-#include "mesowall/compare/report.h"
-#include "mesowall/compare/runner.h"
+#include "mesowall/compare/app/cli.h"
+#include "mesowall/compare/report/report.h"
+#include "mesowall/compare/pipeline/scheduler.h"
 
 #include <boost/property_tree/json_parser.hpp>
 #include <boost/property_tree/ptree.hpp>

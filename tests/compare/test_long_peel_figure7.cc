@@ -11,6 +11,7 @@
 // machine): 30 deg 0.03052 (seeds 0.03037-0.03059), 60 deg 0.03026 (0.03020-0.03033) mN/mm,
 // +0.86 %, 5.3 standard errors of the difference.
 #include "mesowall/compare/peel_case.h"
+#include "mesowall/compare/pipeline/peel_run.h"
 
 #include <gtest/gtest.h>
 

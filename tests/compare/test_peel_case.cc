@@ -2,6 +2,8 @@
 // file:line:entry, and a small case runs end to end (CSV per seed and mean, summary.json).
 #include "mesowall/compare/case_parser.h"
 #include "mesowall/compare/peel_case.h"
+#include "mesowall/compare/pipeline/peel_run.h"
+#include "mesowall/compare/report/peel_section.h"
 
 #include <gtest/gtest.h>
 

@@ -6,8 +6,8 @@
 
 #include "mesowall/compare/case_parser.h"
 #include "mesowall/compare/convergence.h"
-#include "mesowall/compare/report.h"
-#include "mesowall/compare/runner.h"
+#include "mesowall/compare/report/report.h"
+#include "mesowall/compare/pipeline/scheduler.h"
 
 #include <gtest/gtest.h>
 

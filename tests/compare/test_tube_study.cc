@@ -4,7 +4,7 @@
 // second order (the neo_hookean matrix is a linear-triangle membrane). About 2 s.
 #include "mesowall/compare/case_parser.h"
 #include "mesowall/compare/convergence.h"
-#include "mesowall/compare/runner.h"
+#include "mesowall/compare/pipeline/scheduler.h"
 
 #include <gtest/gtest.h>
 

@@ -5,7 +5,7 @@
 /// report (max relative difference along the load path; forces relative to the reference range).
 
 #include "mesowall/compare/case_parser.h"
-#include "mesowall/compare/runner.h"
+#include "mesowall/compare/pipeline/scheduler.h"
 
 #include <gtest/gtest.h>
 

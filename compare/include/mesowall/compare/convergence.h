@@ -5,7 +5,7 @@
 /// ConvergenceTable-like text table (deal.II's layout: value columns plus reduction rates).
 
 #include "mesowall/common/table.h"
-#include "mesowall/compare/runner.h"
+#include "mesowall/compare/pipeline/case_run.h"
 
 #include <functional>
 #include <map>

@@ -1,7 +1,8 @@
 #pragma once
 /// @file cli.h
-/// @brief The `mesowall` program's sub-commands (run, verify, convergence, calibrate, template),
-/// as a function so that tests can call it without a process. MPI must be initialised by the
+/// @brief The `mesowall` program's command line (run, verify, convergence, calibrate, template),
+/// parsed and handed to the sub-commands (pipeline/commands.h), as a function so that tests can
+/// call it without a process. MPI must be initialised by the
 /// caller for the FE model (compare/app/main.cc does it); without MPI the FE is "unavailable".
 
 #include <iosfwd>
@@ -17,9 +18,5 @@ std::string usage();
 /// errors and usage to err. Returns the exit code: 0 success, 1 a model or input failed,
 /// 2 bad command-line arguments.
 int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
-
-/// The directory with the case files used by `verify`: --cases DIR, else $MESOWALL_CASES, else
-/// ./cases, else the source tree's cases/.
-std::string default_cases_dir();
 
 } // namespace mesowall::compare

@@ -4,14 +4,15 @@
 /// decomposition (discretization / model form, paper and calibrated parameters), calibration,
 /// convergence orders and per-case times; plus the call of the plotting scripts.
 ///
-/// Typical use after `verify` has written DIR/<case>/<model>.csv for every case:
-///   ReportData d = collect_results(dir, cases);   // reads the CSVs, computes the errors
+/// Typical use after `verify` has run its cases (run_cases()) into DIR:
+///   ReportData d = collect_results(dir, runs);    // errors from the runs' tables, studies
 ///   make_plots(dir);                               // compare/plots/plot_all.py
 ///   write_report(dir, d);                          // DIR/report.md
 
 #include "mesowall/common/table.h"
 #include "mesowall/compare/case.h"
 #include "mesowall/compare/convergence.h"
+#include "mesowall/compare/pipeline/case_run.h"
 
 #include <map>
 #include <optional>
@@ -24,7 +25,7 @@ namespace mesowall::compare {
 /// Throws std::runtime_error if the file cannot be read.
 Table read_csv_table(const std::string& path);
 
-/// Wall time and size of one model run of a case (from summary.json or the caller).
+/// Wall time and size of one model run of a case.
 struct ModelRun {
   std::string model;         ///< "dpd", "membrane", ...
   double wall_seconds = 0.0; ///< NaN if unknown
@@ -71,6 +72,9 @@ struct CaseReport {
   double cpu_seconds = 0.0;     ///< sum of the case's model CPU times (NaN if unknown)
 };
 
+/// Goals met and goals stated (error rows with a tolerance) of one case.
+std::pair<int, int> goals_met(const CaseReport& c);
+
 /// The whole report.
 struct ReportData {
   std::string title = "mesowall verification report";
@@ -96,11 +100,14 @@ std::vector<DecompositionRow> decompose_errors(const Case& c, const Table& dpd,
                                                const Table& cauchy_born, const Table& goh,
                                                const std::string& parameters);
 
-/// Builds a CaseReport for each case from DIR/<case>/*.csv (model CSVs; dpd_calibrated.csv and
-/// cauchy_born_calibrated.csv if present; calibration.csv if present) and DIR/<case>/summary.json
-/// (wall times, sizes). Cases whose folder is missing are listed without data. Also picks up
-/// DIR/convergence_*.csv studies.
-ReportData collect_results(const std::string& dir, const std::vector<Case>& cases);
+/// The report of one case run: its models' tables (those with rows), times and sizes, plus what
+/// `mesowall calibrate` left in DIR/<case>/ (calibration.csv, dpd_calibrated.csv,
+/// cauchy_born_calibrated.csv), if present. A run without models is listed without data.
+CaseReport case_report(const std::string& dir, const CaseRun& run);
+
+/// A CaseReport for each run (case_report()), plus the studies found in DIR (convergence_*.csv
+/// with their _failed.txt lists, work_precision_*.csv, as write_study() leaves them).
+ReportData collect_results(const std::string& dir, const std::vector<CaseRun>& runs);
 
 /// Runs compare/plots/plot_all.py on DIR with /usr/bin/python3 (the scripts are looked up in
 /// $MESOWALL_PLOTS, then compare/plots below the working directory and its parents, then next
@@ -108,13 +115,39 @@ ReportData collect_results(const std::string& dir, const std::vector<Case>& case
 /// report is still written, without the missing figures.
 bool make_plots(const std::string& dir);
 
+/// Runs compare/plots/<script> with the arguments, its output to `log`; returns its exit code
+/// (-1 if the script is not found).
+int run_plot_script(const std::string& script, const std::vector<std::string>& args,
+                    const std::string& log);
+
 /// Path of the plotting script compare/plots/<name>: looked up in $MESOWALL_PLOTS, then in
 /// compare/plots below the current directory and its parents, below the executable's
 /// directories, and in the source tree; empty if not found.
 std::string find_plot_script(const std::string& name);
 
-/// Writes DIR/report.md (atomically): notes, per-case times, the error table, the error
-/// decomposition, calibration, convergence tables with fitted orders, and every PNG found in DIR.
+/// The text of DIR/report.md: notes, per-case times, the error table, the error decomposition,
+/// calibration, convergence tables with fitted orders, work precision, the peel section and
+/// every PNG found in DIR.
+std::string report_page(const std::string& dir, const ReportData& data);
+
+/// Writes report_page() to DIR/report.md (atomically).
 void write_report(const std::string& dir, const ReportData& data);
+
+/// The results table (markdown): per case the DPD's and the FE's largest error against their
+/// goals, the goals met and the models' CPU time. What `verify` writes to DIR/results_table.md
+/// and, with --update-readme, into the README.
+std::string results_table(const ReportData& data);
+
+/// The markers between which update_marked_section() replaces the text.
+inline constexpr const char* results_begin_marker = "<!-- results:begin -->";
+inline constexpr const char* results_end_marker = "<!-- results:end -->";
+
+/// Throws std::runtime_error (naming the file) unless `path` can be read and holds
+/// results_begin_marker and, after it, results_end_marker, each once.
+void check_marked_section(const std::string& path);
+
+/// Replaces the text between the two markers of `path` by `text` (the markers and everything
+/// outside them stay) atomically; throws as check_marked_section().
+void update_marked_section(const std::string& path, const std::string& text);
 
 } // namespace mesowall::compare

@@ -1,0 +1,65 @@
+#pragma once
+/// @file model_run.h
+/// @brief One model's run on a case: the model adapters (DPD, GOH membrane, thick wall, FE,
+/// Cauchy-Born membrane) behind one call, run_model(), each returning its table in the output
+/// contract (output_contract.h) with its wall and CPU time and its size.
+
+#include "mesowall/common/table.h"
+#include "mesowall/compare/case.h"
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace mesowall::compare {
+
+/// One model's run on a case.
+struct ModelResult {
+  Model model = Model::membrane;
+  /// "ok"; "failed" (message says why); "unavailable" (not built into this program yet);
+  /// "not_applicable" (e.g. a thick wall for a sheet).
+  std::string status = "ok";
+  std::string message;
+  Table table; ///< in the output contract (load column first)
+  double wall_seconds = 0.0;
+  /// CPU time of the thread that ran the model (all models are single-threaded here): the cost
+  /// on an idle core, independent of how loaded the machine was.
+  double cpu_seconds = 0.0;
+  long n_particles = 0;        ///< DPD (or the Cauchy-Born patch): particles
+  long n_dofs = 0;             ///< FE: displacement DoFs
+  long n_cells = 0;            ///< FE: active cells
+  int n_quadrature_points = 0; ///< thick wall
+  int n_steps = 0;             ///< reported load steps
+  std::vector<int> iterations; ///< per reported step: solver / Newton iterations (if known)
+  /// run_cases(): the result is that of this (earlier) case, whose inputs were equal; the
+  /// wall time is that run's (summary.json reports 0 for this case).
+  std::string reused_from;
+  bool ok() const { return status == "ok"; }
+};
+
+/// Options of run_model(), run_case() and run_cases().
+struct RunOptions {
+  std::string out_dir = "results"; ///< outputs go to out_dir/<case name>/
+  std::vector<Model> models;       ///< empty: the case's models
+  bool write = true;               ///< write CSVs and summary.json
+  bool quick = false;              ///< verify --quick: cheapest settings of each model
+  /// Progress lines ("case model status time"); null: silent. run_cases() calls it from its
+  /// worker threads, one call at a time.
+  std::function<void(const std::string&)> progress;
+  /// run_cases(): threads running models at once (the calling thread is one of them; the FE runs
+  /// only there, because deal.II/MPI are not used from other threads). <= 0: 2.
+  int n_threads = 2;
+  /// run_cases(): only the first n_written cases are written (the rest, e.g. the variants of a
+  /// convergence study, are returned only). Negative: all.
+  long n_written = -1;
+};
+
+/// Runs one model of a case (never throws for a model failure: status "failed"). With
+/// options.write, a model that writes a VTK series stages it (outputs.h, vtk_staging()) for
+/// write_case_outputs().
+ModelResult run_model(const Case& c, Model m, const RunOptions& options = {});
+
+/// CPU time of the calling thread (s).
+double thread_cpu_seconds();
+
+} // namespace mesowall::compare

@@ -1,0 +1,63 @@
+/// @file plots.cc
+/// @brief The plotting scripts (compare/plots, matplotlib) called on a results folder.
+
+#include "mesowall/compare/report/report.h"
+
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+
+namespace mesowall::compare {
+
+namespace fs = std::filesystem;
+
+std::string find_plot_script(const std::string& name) {
+  std::vector<fs::path> candidates;
+  if (const char* env = std::getenv("MESOWALL_PLOTS"))
+    candidates.emplace_back(env);
+  for (fs::path p = fs::current_path();; p = p.parent_path()) {
+    candidates.push_back(p / "compare" / "plots");
+    if (p == p.parent_path())
+      break;
+  }
+  char exe[4096];
+  const ssize_t n = readlink("/proc/self/exe", exe, sizeof(exe) - 1);
+  if (n > 0) {
+    exe[n] = '\0';
+    for (fs::path p = fs::path(exe).parent_path(); p != p.parent_path(); p = p.parent_path())
+      candidates.push_back(p / "compare" / "plots");
+  }
+  candidates.push_back(fs::path(__FILE__).parent_path().parent_path().parent_path() / "plots");
+  for (const auto& c : candidates)
+    if (fs::exists(c / name))
+      return (c / name).string();
+  return {};
+}
+
+bool make_plots(const std::string& dir) {
+  const std::string log = dir + "/plots.log";
+  const int rc = run_plot_script("plot_all.py", {dir}, log);
+  if (rc == -1)
+    std::cerr << "make_plots: compare/plots/plot_all.py not found (set MESOWALL_PLOTS)\n";
+  else if (rc != 0)
+    std::cerr << "make_plots: plot_all.py " << dir << " failed (exit " << rc << "), see " << log
+              << "\n";
+  return rc == 0;
+}
+
+int run_plot_script(const std::string& script, const std::vector<std::string>& args,
+                    const std::string& log) {
+  const fs::path path = find_plot_script(script);
+  if (path.empty())
+    return -1;
+  const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+  std::string cmd = python + " '" + path.string() + "'";
+  for (const auto& a : args)
+    cmd += " '" + a + "'";
+  cmd += " > '" + log + "' 2>&1";
+  return std::system(cmd.c_str());
+}
+
+} // namespace mesowall::compare
