@@ -22,6 +22,7 @@
 #include <cmath>
 #include <condition_variable>
 #include <deque>
+#include <exception>
 #include <filesystem>
 #include <iomanip>
 #include <map>
@@ -43,6 +44,28 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 /// until write_case_outputs() moves it to <out>/<case>/vtk.
 fs::path dpd_vtk_staging(const std::string& out_dir, const std::string& name) {
   return fs::path(out_dir) / ("." + name + ".vtk-" + std::to_string(::getpid()));
+}
+
+/// Where the FE run of a case stages its VTU series (fe_NNNN.R.vtu, fe_NNNN.pvtu, fe.pvd) until
+/// write_case_outputs() moves it to <out>/<case>/fe. The name carries rank 0's process id, so that
+/// every rank of a parallel run writes its piece into the same folder. Collective when MPI runs
+/// on more than one rank.
+fs::path fe_vtk_staging(const std::string& out_dir, const std::string& name) {
+  long id = static_cast<long>(::getpid());
+  int size = 1;
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  if (size > 1)
+    MPI_Bcast(&id, 1, MPI_LONG, 0, MPI_COMM_WORLD);
+  return fs::path(out_dir) / ("." + name + ".fe-" + std::to_string(id));
+}
+
+/// Rank of this process in MPI_COMM_WORLD (0 without MPI).
+int world_rank() {
+  int mpi = 0, rank = 0;
+  MPI_Initialized(&mpi);
+  if (mpi)
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  return rank;
 }
 
 /// Loads in the SPEC unit (kPa or mN) of the reported steps.
@@ -157,7 +180,7 @@ ModelResult run_dpd(const Case& c, const std::string& vtk_directory = {}) {
   return r;
 }
 
-ModelResult run_fe(const Case& c) {
+ModelResult run_fe(const Case& c, const RunOptions& options) {
   ModelResult r;
   r.model = Model::fe;
   int mpi = 0;
@@ -169,6 +192,21 @@ ModelResult run_fe(const Case& c) {
   }
   namespace fe = continuum::fe;
   fe::FeSolverOptions opt;
+  if (options.write) { // the VTU series per output load: fe_NNNN.pvtu and its pieces, fe.pvd
+    r.vtk_staging = fe_vtk_staging(options.out_dir, c.name).string();
+    opt.output_dir = r.vtk_staging;
+    opt.output_name = "fe";
+    std::error_code ec;
+    fs::create_directories(opt.output_dir, ec);
+  }
+  struct RemoveOnThrow { // a failed FE run leaves no staged VTU behind
+    std::string dir;
+    ~RemoveOnThrow() {
+      std::error_code ec;
+      if (!dir.empty() && std::uncaught_exceptions() > 0)
+        fs::remove_all(dir, ec);
+    }
+  } guard{r.vtk_staging};
   opt.degree = c.continuum.fe_degree;
   opt.bulk_modulus_ratio = c.continuum.fe_bulk_ratio;
   const int scale = 1 << c.continuum.fe_refinement;
@@ -217,6 +255,8 @@ ModelResult run_fe(const Case& c) {
     p.options = opt;
     run = fe::solve_sheet(p, MPI_COMM_WORLD);
   }
+  if (options.write) // every rank's piece is on disk before rank 0 moves the folder
+    MPI_Barrier(MPI_COMM_WORLD);
   r.n_dofs = run.n_dofs;
   r.n_cells = run.n_cells;
   r.iterations = run.newton_iterations;
@@ -311,7 +351,7 @@ ModelResult run_model(const Case& c, Model m, const RunOptions& options) {
       r = run_dpd(c, options.write ? dpd_vtk_staging(options.out_dir, c.name).string() : "");
       break;
     case Model::fe:
-      r = run_fe(c);
+      r = run_fe(c, options);
       break;
     }
   } catch (const std::exception& e) {
@@ -383,6 +423,9 @@ void finish_case(CaseRun& out, const RunOptions& options, bool write,
   } else if (options.write) { // a case that is not written: drop its staged DPD VTK series
     std::error_code ec;
     fs::remove_all(dpd_vtk_staging(options.out_dir, out.c.name), ec);
+    for (const auto& r : out.runs)
+      if (!r.vtk_staging.empty())
+        fs::remove_all(r.vtk_staging, ec);
   }
 }
 
@@ -723,9 +766,13 @@ std::string summary_json(const CaseRun& run) {
 
 std::string write_case_outputs(const CaseRun& run, const std::string& out_dir) {
   const fs::path dir = fs::path(out_dir) / run.c.name;
+  std::error_code ec;
+  if (world_rank() != 0) { // a parallel run: rank 0 writes the case folder (the same results)
+    fs::remove_all(dpd_vtk_staging(out_dir, run.c.name), ec);
+    return dir.string();
+  }
   const fs::path tmp =
       fs::path(out_dir) / ("." + run.c.name + ".tmp-" + std::to_string(::getpid()));
-  std::error_code ec;
   fs::create_directories(out_dir, ec);
   if (ec)
     throw std::runtime_error("cannot create " + out_dir + ": " + ec.message());
@@ -744,6 +791,14 @@ std::string write_case_outputs(const CaseRun& run, const std::string& out_dir) {
       throw std::runtime_error("cannot move " + vtk.string() + " to " + (tmp / "vtk").string() +
                                ": " + ec.message());
   }
+  // The FE run's VTU series, if any, goes to <case>/fe.
+  for (const auto& r : run.runs)
+    if (!r.vtk_staging.empty() && fs::exists(r.vtk_staging)) {
+      fs::rename(r.vtk_staging, tmp / "fe", ec);
+      if (ec)
+        throw std::runtime_error("cannot move " + r.vtk_staging + " to " + (tmp / "fe").string() +
+                                 ": " + ec.message());
+    }
   // Replace the previous results of this case in one step (as far as the file system allows).
   const fs::path old =
       fs::path(out_dir) / ("." + run.c.name + ".old-" + std::to_string(::getpid()));

@@ -1,5 +1,9 @@
 # One executable per test file: tests/continuum/test_*.cc (labels: tests/CMakeLists.txt).
 mesowall_add_part_tests(continuum mesowall_continuum)
+foreach(target ${MESOWALL_PART_TESTS})
+  # The source root, for tests that run tests/tools/ scripts on what they write.
+  target_compile_definitions(${target} PRIVATE MESOWALL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endforeach()
 if(TARGET mesowall_fe)
   foreach(target ${MESOWALL_PART_TESTS})
     target_link_libraries(${target} PRIVATE mesowall_fe)

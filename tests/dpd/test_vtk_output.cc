@@ -1,13 +1,20 @@
-/// VTK output (io/vtk.h) parsed back: well-formed XML (every tag closed in order), the VTKFile
-/// type, piece counts, every DataArray present with NumberOfComponents x count values, no NaN
-/// where the scene has the terms; points and thickness equal to the scene's; bond stretch from the
-/// positions and fibre bond force from eq. 2.11 (written here independently); .pvd collections.
+/// VTK output (io/vtk.h). Every file kind (particles, bonds, surface, .vtm layers, .pvd; a peel
+/// run's snapshots) loads in VTK's own XML readers (tests/tools/check_vtk.py, python3-vtk9), which
+/// also fail on a missing array or a non-finite value. Values parsed back here: points and
+/// thickness equal to the scene's; bond stretch from the positions and fibre bond force from
+/// eq. 2.11 (written here independently). The surface's membrane stress: the neo-Hookean
+/// membrane's exact Cauchy stress in a homogeneous stretch, and the hoop balance P r_in of the
+/// pressurised table-1 tube; the per-particle virials of every term equal the definition (one
+/// weighted virial per particle).
 #include <mesowall/dpd/io/vtk.h>
 #include <mesowall/dpd/mesh/paper_meshes.h>
+#include <mesowall/dpd/peel/peel.h>
 #include <mesowall/dpd/run.h>
 #include <mesowall/dpd/scene_builder.h>
 
+#include "../tools/vtk_check_support.h"
 #include "scene_test_support.h"
+#include "test_peel_support.h"
 
 #include <gtest/gtest.h>
 
@@ -272,6 +279,8 @@ void check_bonds(const Element& root, const Scene& scene) {
   EXPECT_EQ(std::stoul(piece->attributes.at("NumberOfLines")), m);
   const Element* lines = piece->child("Lines");
   ASSERT_NE(lines, nullptr);
+  ASSERT_NE(lines->array("connectivity"), nullptr);
+  EXPECT_EQ(components(*lines->array("connectivity")), 1); // VTK's readers refuse anything else
   const auto conn = values(*lines->array("connectivity"));
   const auto off = values(*lines->array("offsets"));
   ASSERT_EQ(conn.size(), 2 * m);
@@ -357,7 +366,7 @@ TEST(VtkOutput, QuasiStaticRunWritesOneFilePairPerLoadStepAndPvdCollections) {
   o.vtk_directory = d.string();
   const DpdRun run = run_quasi_static(c, o);
   ASSERT_TRUE(run.completed) << run.failure;
-  for (const char* series : {"particles.pvd", "bonds.pvd"}) {
+  for (const char* series : {"particles.pvd", "bonds.pvd", "surface.pvd"}) {
     const Element root = parse_file((d / series).string());
     EXPECT_EQ(root.attributes.at("type"), "Collection");
     const Element* coll = root.child("Collection");
@@ -372,5 +381,220 @@ TEST(VtkOutput, QuasiStaticRunWritesOneFilePairPerLoadStepAndPvdCollections) {
       EXPECT_EQ(data.name, "VTKFile");
     }
   }
+  const auto check = mesowall::test::check_vtk("--require particles --require bonds --require "
+                                               "surface --require pvd '" + d.string() + "'");
+  EXPECT_EQ(check.status, 0) << check.output;
   fs::remove_all(d);
+}
+
+TEST(VtkOutput, PeelSnapshotsWriteOneSurfaceBlockPerLayerAndLoadInVtk) {
+  auto c = peel_test::small_matrix_strip();
+  c.n_snapshots = 3;
+  const fs::path d = fresh_dir("peel");
+  PeelRunOptions o;
+  o.snapshot_dir = d.string();
+  const PeelRun run = run_peel_seed(c, 1, o);
+  ASSERT_EQ(run.snapshot_files.size(), 3u);
+  const fs::path series = d / "seed1";
+  for (int k = 0; k < 3; ++k) {
+    char name[64];
+    std::snprintf(name, sizeof name, "surface_%04d.vtm", k);
+    const Element vtm = parse_file((series / name).string());
+    const Element* mb = vtm.child("vtkMultiBlockDataSet");
+    ASSERT_NE(mb, nullptr);
+    ASSERT_EQ(mb->all("DataSet").size(), 2u); // the two layers
+  }
+  const auto check = mesowall::test::check_vtk("--require vtm --require surface --require pvd '" +
+                                               series.string() + "'");
+  EXPECT_EQ(check.status, 0) << check.output;
+  fs::remove_all(d);
+}
+
+// The checker can fail: a line connectivity written with two components (what VTK refuses).
+TEST(VtkOutput, CheckerRejectsTwoComponentLineConnectivity) {
+  const fs::path d = fresh_dir("bad");
+  fs::create_directories(d);
+  {
+    std::ofstream out(d / "bonds_0000.vtp");
+    out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"0.1\">\n<PolyData>\n"
+           "<Piece NumberOfPoints=\"2\" NumberOfLines=\"1\">\n<Points><DataArray "
+           "type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">0 0 0 1 0 0</DataArray>"
+           "</Points>\n<Lines><DataArray type=\"Int64\" Name=\"connectivity\" "
+           "NumberOfComponents=\"2\" format=\"ascii\">0 1</DataArray><DataArray type=\"Int64\" "
+           "Name=\"offsets\" format=\"ascii\">2</DataArray></Lines>\n</Piece>\n</PolyData>\n"
+           "</VTKFile>\n";
+  }
+  const auto check = mesowall::test::check_vtk("'" + (d / "bonds_0000.vtp").string() + "'");
+  EXPECT_EQ(check.status, 1) << check.output;
+  EXPECT_NE(check.output.find("connectivity"), std::string::npos) << check.output;
+  fs::remove_all(d);
+}
+
+namespace {
+
+/// Particles two or more edges away from the boundary of the matrix surface (a boundary edge
+/// is an edge of one triangle): their whole neighbourhood is the regular lattice's.
+std::vector<bool> interior_particles(const Scene& scene) {
+  std::map<std::pair<int, int>, int> use;
+  for (const auto& t : scene.mesh.topology.triangles)
+    for (int k = 0; k < 3; ++k)
+      ++use[{std::min(t[k], t[(k + 1) % 3]), std::max(t[k], t[(k + 1) % 3])}];
+  const auto n = static_cast<std::size_t>(scene.particles.size());
+  std::vector<bool> off_boundary(n, true), interior(n, true);
+  for (const auto& [e, k] : use)
+    if (k == 1)
+      off_boundary[static_cast<std::size_t>(e.first)] =
+          off_boundary[static_cast<std::size_t>(e.second)] = false;
+  for (const auto& [e, k] : use)
+    if (!off_boundary[static_cast<std::size_t>(e.first)] ||
+        !off_boundary[static_cast<std::size_t>(e.second)])
+      interior[static_cast<std::size_t>(e.first)] = interior[static_cast<std::size_t>(e.second)] =
+          false;
+  return interior;
+}
+
+} // namespace
+
+// Incompressible neo-Hookean membrane, W = mu0 h0 / 2 (l1^2 + l2^2 + l3^2 - 3), l3 = 1/(l1 l2):
+// Cauchy stress sigma_i = mu0 (l_i^2 - l3^2), thickness h0 l3. The neo-Hookean network is that
+// membrane exactly, so every triangle away from the edges must carry it.
+TEST(VtkOutput, SurfaceOfAStretchedNeoHookeanSheetCarriesTheExactMembraneStress) {
+  SceneConfig c = test::table2_sheet("vtk_surface", MatrixConfig::Model::neo_hookean);
+  c.fibres.layout = FibreConfig::Layout::none;
+  c.load_path = {LoadStep{}};
+  Scene scene = build_scene(c);
+  const double lx = 1.3, ly = 1.1, l3 = 1.0 / (lx * ly), mu = c.matrix.mu0;
+  scene.particles.x.row(0) = lx * scene.mesh.X0.row(0);
+  scene.particles.x.row(1) = ly * scene.mesh.X0.row(1);
+  scene.update_state();
+  const SurfaceFields f = surface_fields(scene);
+  const auto interior = interior_particles(scene);
+  const auto& tris = scene.mesh.topology.triangles;
+  ASSERT_EQ(f.stress.size(), tris.size());
+  std::size_t n_checked = 0;
+  for (std::size_t t = 0; t < tris.size(); ++t) {
+    const auto ti = static_cast<Eigen::Index>(t);
+    EXPECT_NEAR(f.area_stretch[ti], lx * ly, 1e-12);
+    EXPECT_NEAR(f.stretch_1[ti], lx, 1e-12);
+    EXPECT_NEAR(f.stretch_2[ti], ly, 1e-12);
+    EXPECT_NEAR(std::abs(f.direction_1[t].x()), 1.0, 1e-12);
+    EXPECT_NEAR(f.thickness[ti], scene.mesh.triangle_h0[ti] * l3, 1e-12);
+    if (!(interior[tris[t][0]] && interior[tris[t][1]] && interior[tris[t][2]]))
+      continue;
+    ++n_checked;
+    const Eigen::Matrix3d& sg = f.stress[t];
+    const double sxx = mu * (lx * lx - l3 * l3), syy = mu * (ly * ly - l3 * l3);
+    ASSERT_NEAR(sg(0, 0), sxx, 1e-9 * sxx) << "triangle " << t;
+    ASSERT_NEAR(sg(1, 1), syy, 1e-9 * sxx) << "triangle " << t;
+    ASSERT_NEAR(sg(0, 1), 0.0, 1e-9 * sxx) << "triangle " << t;
+    ASSERT_NEAR(f.stress_1[ti], sxx, 1e-9 * sxx);
+    ASSERT_NEAR(f.stress_2[ti], syy, 1e-9 * sxx);
+    ASSERT_NEAR(f.tension[t](0, 0), sxx * f.thickness[ti], 1e-9 * sxx);
+  }
+  EXPECT_GT(n_checked, tris.size() / 4);
+}
+
+// The per-particle virial of every term equals its definition: add_virial() with a unit weight on
+// that particle alone (ForceTerm's default), on a perturbed wlc_pow sheet with fibres and binding
+// and on the neo-Hookean matrix.
+TEST(VtkOutput, ParticleVirialsOfEveryTermEqualTheWeightedVirialOfEachParticle) {
+  Scene a = deformed_sheet();
+  SceneConfig c = test::table2_sheet("vtk_nh", MatrixConfig::Model::neo_hookean, 1.0);
+  Scene b = build_scene(c);
+  b.particles.x = b.mesh.X0;
+  b.particles.x.row(0) *= 1.2;
+  b.particles.x(2, 5) += 0.01;
+  b.update_state();
+  int n_terms = 0;
+  for (const Scene* s : {&a, &b})
+    for (const auto& term : s->terms) {
+      if (!term->has_virial())
+        continue;
+      const Positions& x = s->particles.x;
+      const auto n = static_cast<std::size_t>(x.cols());
+      std::vector<Eigen::Matrix3d> fast(n, Eigen::Matrix3d::Zero()), slow = fast;
+      term->add_particle_virials(x, fast);
+      term->ForceTerm::add_particle_virials(x, slow);
+      Eigen::Matrix3d total = Eigen::Matrix3d::Zero(), sum = Eigen::Matrix3d::Zero();
+      term->add_virial(x, Eigen::VectorXd::Ones(x.cols()), total);
+      double scale = 0.0;
+      for (std::size_t i = 0; i < n; ++i)
+        scale = std::max(scale, slow[i].norm());
+      ASSERT_GT(scale, 0.0) << term->name();
+      for (std::size_t i = 0; i < n; ++i) {
+        ASSERT_LT((fast[i] - slow[i]).norm(), 1e-10 * scale) << term->name() << " particle " << i;
+        sum += fast[i];
+      }
+      EXPECT_LT((sum - total).norm(), 1e-9 * total.norm() + 1e-12) << term->name();
+      ++n_terms;
+    }
+  EXPECT_GE(n_terms, 5); // wlc_pow, area, fibres, binding; neo-Hookean
+}
+
+namespace {
+
+/// Relative error of the area-weighted mean hoop tension sigma_tt h of the surface's middle third
+/// against P r_in (r_in = r_mid - h/2 from the particles there) on the table-1 alpha = 30 tube
+/// (neo-Hookean matrix, P = 10 kPa) at a mesh refinement.
+double surface_hoop_error(int refinement) {
+  SceneConfig c;
+  for (const auto& pm : mesh::paper_meshes())
+    if (pm.name == "table1_alpha30") {
+      c.geometry = pm.geometry;
+      c.fibres = pm.fibres;
+    }
+  c.name = "vtk_hoop";
+  c.geometry.refinement = refinement;
+  c.fibres.diagonal = {996.6, 524.6};
+  c.matrix.model = MatrixConfig::Model::neo_hookean;
+  c.matrix.mu0 = 7.64;
+  c.solver.method = SolverConfig::Method::newton;
+  c.solver.force_tolerance = 1e-7;
+  const double P = 10.0;
+  c.load_path = test::pressure_ramp(2, P / 2);
+  Scene scene = build_scene(c);
+  const DpdRun run = run_quasi_static(scene);
+  EXPECT_TRUE(run.completed) << run.failure;
+  const SurfaceFields f = surface_fields(scene);
+  EXPECT_EQ(f.stress_hoop.size(), static_cast<Eigen::Index>(scene.mesh.topology.triangles.size()));
+  const Positions& X0 = scene.mesh.X0;
+  const Positions& x = scene.particles.x;
+  const double z0 = X0.row(2).minCoeff(), z1 = X0.row(2).maxCoeff(), L = z1 - z0;
+  auto middle = [&](double z) { return z > z0 + L / 3 && z < z1 - L / 3; };
+  double nt = 0.0, area = 0.0, rsum = 0.0, hsum = 0.0;
+  int n_p = 0;
+  for (Eigen::Index i = 0; i < scene.mesh.n_matrix_particles(); ++i)
+    if (middle(X0(2, i))) {
+      rsum += x.col(i).head<2>().norm();
+      hsum += scene.particles.thickness[i];
+      ++n_p;
+    }
+  for (std::size_t t = 0; t < scene.mesh.topology.triangles.size(); ++t) {
+    const auto& v = scene.mesh.topology.triangles[t];
+    if (!middle((X0(2, v[0]) + X0(2, v[1]) + X0(2, v[2])) / 3.0))
+      continue;
+    const double a = 0.5 * (x.col(v[1]) - x.col(v[0])).cross(x.col(v[2]) - x.col(v[0])).norm();
+    const auto ti = static_cast<Eigen::Index>(t);
+    nt += a * f.stress_hoop[ti] * f.thickness[ti];
+    area += a;
+  }
+  EXPECT_GT(n_p, 0);
+  const double r_in = rsum / n_p - 0.5 * hsum / n_p, ref = P * r_in, got = nt / area;
+  std::printf("surface hoop tension (refinement %d, %ld particles) %.5f mN/mm, P r_in %.5f mN/mm, "
+              "rel. error %.2e\n",
+              refinement, run.n_particles, got, ref, (got - ref) / ref);
+  return (got - ref) / ref;
+}
+
+} // namespace
+
+// Hoop balance from the surface stress, the faceting error second order: about -(pi/N)^2 from
+// the chord springs' virial plus the load's faceting (the cut-force measurement of the same tube
+// is -1.15 % at N = 20, test_hoop_two_fibre_tube.cc).
+TEST(VtkOutput, SurfaceStressOfThePressurisedTable1TubeBalancesTheHoopLoadToSecondOrder) {
+  const double e0 = surface_hoop_error(0), e1 = surface_hoop_error(1);
+  EXPECT_LT(std::abs(e0), 0.05);  // measured -3.84 %
+  EXPECT_LT(std::abs(e1), 0.0125); // measured -0.96 %
+  EXPECT_GT(e0 / e1, 3.0); // second order: 4
+  EXPECT_LT(e0 / e1, 5.0);
 }

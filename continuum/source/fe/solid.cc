@@ -813,7 +813,7 @@ std::string Solid::write_output(const std::string& dir, const std::string& name,
   const unsigned nf = static_cast<unsigned>(m.material.n_families());
   const unsigned n_cells = m.tria.n_active_cells();
   std::vector<Vector<float>> sig(6, Vector<float>(n_cells));
-  Vector<float> Jc(n_cells), rank(n_cells);
+  Vector<float> Jc(n_cells), rank(n_cells), material(n_cells);
   std::vector<Vector<float>> lam(nf, Vector<float>(n_cells));
   FEValues<3> fv(m.mapping, m.fe, m.quadrature,
                  update_gradients | update_JxW_values | update_quadrature_points);
@@ -858,6 +858,7 @@ std::string Solid::write_output(const std::string& dir, const std::string& name,
       sig[a][k] = static_cast<float>(s_avg(voigt_i[a], voigt_j[a]) / vol);
     Jc[k] = static_cast<float>(J_avg / vol);
     rank[k] = static_cast<float>(mpi_rank);
+    material[k] = static_cast<float>(cell->material_id());
     for (unsigned i = 0; i < nf; ++i)
       lam[i][k] = static_cast<float>(l_avg[i] / vol);
   }
@@ -873,6 +874,7 @@ std::string Solid::write_output(const std::string& dir, const std::string& name,
   out.add_data_vector(Jc, "J", DataOut<3>::type_cell_data);
   for (unsigned i = 0; i < nf; ++i)
     out.add_data_vector(lam[i], "fibre_stretch_" + std::to_string(i), DataOut<3>::type_cell_data);
+  out.add_data_vector(material, "material_id", DataOut<3>::type_cell_data);
   out.add_data_vector(rank, "rank", DataOut<3>::type_cell_data);
   out.build_patches(m.mapping, m.options.degree, DataOut<3>::curved_inner_cells);
   return out.write_vtu_with_pvtu_record(dir + "/", name, step, comm_, 4, 0);

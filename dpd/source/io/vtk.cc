@@ -4,6 +4,9 @@
 #include <mesowall/dpd/terms/neo_hookean_matrix.h>
 #include <mesowall/dpd/terms/wlc_pow_springs.h>
 
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -76,6 +79,10 @@ void write_particles_vtu(const std::string& path, const Scene& scene) {
              [&](std::size_t i, int) { return p.thickness[static_cast<Eigen::Index>(i)]; });
   data_array(out, "UInt8", "kind", 1, n, [&](std::size_t i, int) { return double(p.kind[i]); });
   data_array(out, "UInt8", "layer", 1, n, [&](std::size_t i, int) { return double(p.layer[i]); });
+  data_array(out, "Float64", "displacement", 3, n, [&](std::size_t i, int c) {
+    const auto k = static_cast<Eigen::Index>(i);
+    return k < scene.mesh.X0.cols() ? p.x(c, k) - scene.mesh.X0(c, k) : 0.0;
+  });
   data_array(out, "Float64", "force", 3, n, [&](std::size_t i, int c) {
     return p.f.cols() == p.x.cols() ? p.f(c, static_cast<Eigen::Index>(i)) : 0.0;
   });
@@ -141,8 +148,9 @@ void write_bonds_vtp(const std::string& path, const Scene& scene) {
       << "\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n";
   points(out, x);
   out << "      <Lines>\n";
-  data_array(out, "Int64", "connectivity", 2, m, [&](std::size_t l, int c) {
-    return double(c == 0 ? lines[l].i : lines[l].j);
+  // VTK's readers take cell connectivity as one flat component (2 ids per line here).
+  data_array(out, "Int64", "connectivity", 1, 2 * m, [&](std::size_t k, int) {
+    return double(k % 2 == 0 ? lines[k / 2].i : lines[k / 2].j);
   });
   data_array(out, "Int64", "offsets", 1, m, [](std::size_t l, int) { return double(2 * (l + 1)); });
   out << "      </Lines>\n      <CellData Scalars=\"stretch\">\n";
@@ -153,6 +161,187 @@ void write_bonds_vtp(const std::string& path, const Scene& scene) {
   });
   data_array(out, "Float64", "force", 1, m, [&](std::size_t l, int) { return lines[l].force; });
   out << "      </CellData>\n    </Piece>\n  </PolyData>\n</VTKFile>\n";
+  finish(out, path);
+}
+
+SurfaceFields surface_fields(const Scene& scene) {
+  using Eigen::Matrix3d;
+  using Eigen::Vector3d;
+  const Positions& x = scene.particles.x;
+  const Positions& X0 = scene.mesh.X0;
+  const Topology& topo = scene.mesh.topology;
+  const std::size_t nt = topo.triangles.size();
+  const auto n = static_cast<std::size_t>(x.cols());
+  SurfaceFields s;
+  s.area_stretch.resize(static_cast<Eigen::Index>(nt));
+  s.thickness.resize(static_cast<Eigen::Index>(nt));
+  s.stretch_1.resize(static_cast<Eigen::Index>(nt));
+  s.stretch_2.resize(static_cast<Eigen::Index>(nt));
+  s.stress_1.resize(static_cast<Eigen::Index>(nt));
+  s.stress_2.resize(static_cast<Eigen::Index>(nt));
+  s.direction_1.resize(nt);
+  s.tension.resize(nt);
+  s.stress.resize(nt);
+
+  // Per-particle virials of the wall's own (in-plane) internal terms.
+  std::vector<Matrix3d> virial(n, Matrix3d::Zero());
+  for (const auto& term : scene.terms)
+    if (term->is_internal() && term->has_virial() && term->name() != "layer_bonds")
+      term->add_particle_virials(x, virial);
+  // A fibre particle's share goes to its binding triangle's vertices.
+  for (const auto& b : topo.bindings) {
+    const auto f = static_cast<std::size_t>(b.particle);
+    const auto& t = topo.triangles[static_cast<std::size_t>(b.triangle)];
+    for (int k = 0; k < 3; ++k)
+      virial[static_cast<std::size_t>(t[static_cast<std::size_t>(k)])] += b.bary[k] * virial[f];
+    virial[f].setZero();
+  }
+  std::vector<double> area(nt), vertex_area(n, 0.0);
+  std::vector<Vector3d> normal(nt), vertex_normal(n, Vector3d::Zero());
+  for (std::size_t t = 0; t < nt; ++t) {
+    const auto& v = topo.triangles[t];
+    const Vector3d c = (x.col(v[1]) - x.col(v[0])).cross(x.col(v[2]) - x.col(v[0]));
+    area[t] = 0.5 * c.norm();
+    normal[t] = c.normalized();
+    for (int k = 0; k < 3; ++k) {
+      const auto i = static_cast<std::size_t>(v[static_cast<std::size_t>(k)]);
+      vertex_area[i] += area[t] / 3.0;
+      vertex_normal[i] += c; // area-weighted
+    }
+  }
+  for (auto& nv : vertex_normal)
+    if (nv.norm() > 0.0)
+      nv.normalize();
+  // The rotation that turns unit vector a into unit vector b about a x b (Rodrigues): carries a
+  // vertex's tension from its own tangent plane into its triangle's on a curved wall.
+  auto rotation = [](const Vector3d& a, const Vector3d& b) {
+    const Vector3d w = a.cross(b);
+    const double c = a.dot(b);
+    Matrix3d K;
+    K << 0.0, -w.z(), w.y(), w.z(), 0.0, -w.x(), -w.y(), w.x(), 0.0;
+    return c > -0.999 ? Matrix3d(Matrix3d::Identity() + K + K * K / (1.0 + c))
+                      : Matrix3d(Matrix3d::Identity());
+  };
+  const bool tube = topo.groups.count("z_min") && topo.groups.count("z_max");
+  if (tube) {
+    s.stress_hoop.resize(static_cast<Eigen::Index>(nt));
+    s.stress_axial.resize(static_cast<Eigen::Index>(nt));
+  }
+  const bool have_h = scene.triangle_thickness.size() == static_cast<Eigen::Index>(nt);
+  for (std::size_t t = 0; t < nt; ++t) {
+    const auto& v = topo.triangles[t];
+    const auto ti = static_cast<Eigen::Index>(t);
+    const Vector3d p0 = x.col(v[0]), p1 = x.col(v[1]), p2 = x.col(v[2]);
+    const Vector3d P0 = X0.col(v[0]), P1 = X0.col(v[1]), P2 = X0.col(v[2]);
+    // Reference edges in an orthonormal frame of the reference triangle.
+    const Vector3d E1 = P1 - P0, E2 = P2 - P0;
+    const Vector3d r1 = E1.normalized(), r2 = (E2 - E2.dot(r1) * r1).normalized();
+    Eigen::Matrix2d D;
+    D << E1.dot(r1), E2.dot(r1), E1.dot(r2), E2.dot(r2);
+    Eigen::Matrix<double, 3, 2> d;
+    d.col(0) = p1 - p0;
+    d.col(1) = p2 - p0;
+    const Eigen::Matrix<double, 3, 2> F = d * D.inverse();
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> cg(F.transpose() * F);
+    s.stretch_1[ti] = std::sqrt(std::max(cg.eigenvalues()[1], 0.0));
+    s.stretch_2[ti] = std::sqrt(std::max(cg.eigenvalues()[0], 0.0));
+    s.direction_1[t] = (F * cg.eigenvectors().col(1)).normalized();
+    const double a0 = 0.5 * E1.cross(E2).norm();
+    s.area_stretch[ti] = area[t] / a0;
+    s.thickness[ti] = have_h ? scene.triangle_thickness[ti]
+                             : scene.mesh.triangle_h0[ti] * a0 / area[t];
+    Matrix3d N = Matrix3d::Zero();
+    for (int k = 0; k < 3; ++k) {
+      const auto i = static_cast<std::size_t>(v[static_cast<std::size_t>(k)]);
+      const Matrix3d R = rotation(vertex_normal[i], normal[t]);
+      N -= R * virial[i] * R.transpose() / (3.0 * vertex_area[i]);
+    }
+    N = 0.5 * (N + N.transpose()).eval();
+    s.tension[t] = N;
+    s.stress[t] = N / s.thickness[ti];
+    // Principal stresses in the current triangle's plane.
+    const Vector3d t1 = (p1 - p0).normalized();
+    const Vector3d t2 = normal[t].cross(t1);
+    Eigen::Matrix<double, 3, 2> T;
+    T.col(0) = t1;
+    T.col(1) = t2;
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> se(T.transpose() * s.stress[t] * T);
+    s.stress_1[ti] = se.eigenvalues()[1];
+    s.stress_2[ti] = se.eigenvalues()[0];
+    if (tube) {
+      const Vector3d c = (p0 + p1 + p2) / 3.0;
+      const Vector3d eth = Vector3d(-c.y(), c.x(), 0.0).normalized(), ez(0.0, 0.0, 1.0);
+      s.stress_hoop[ti] = eth.dot(s.stress[t] * eth);
+      s.stress_axial[ti] = ez.dot(s.stress[t] * ez);
+    }
+  }
+  return s;
+}
+
+void write_surface_vtp(const std::string& path, const Scene& scene, int layer) {
+  const Positions& x = scene.particles.x;
+  const Topology& topo = scene.mesh.topology;
+  const SurfaceFields f = surface_fields(scene);
+  std::vector<std::size_t> cells;
+  for (std::size_t t = 0; t < topo.triangles.size(); ++t)
+    if (layer < 0 || scene.particles.layer[static_cast<std::size_t>(topo.triangles[t][0])] == layer)
+      cells.push_back(t);
+  const std::size_t n = static_cast<std::size_t>(x.cols()), m = cells.size();
+  auto out = open(path);
+  out << "<?xml version=\"1.0\"?>\n"
+         "<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
+         "  <PolyData>\n"
+      << "    <Piece NumberOfPoints=\"" << n << "\" NumberOfVerts=\"0\" NumberOfLines=\"0\""
+      << " NumberOfStrips=\"0\" NumberOfPolys=\"" << m << "\">\n";
+  points(out, x);
+  out << "      <PointData Vectors=\"displacement\">\n";
+  data_array(out, "Float64", "displacement", 3, n, [&](std::size_t i, int c) {
+    const auto k = static_cast<Eigen::Index>(i);
+    return k < scene.mesh.X0.cols() ? x(c, k) - scene.mesh.X0(c, k) : 0.0;
+  });
+  out << "      </PointData>\n      <Polys>\n";
+  data_array(out, "Int64", "connectivity", 1, 3 * m, [&](std::size_t k, int) {
+    return double(topo.triangles[cells[k / 3]][k % 3]);
+  });
+  data_array(out, "Int64", "offsets", 1, m, [](std::size_t l, int) { return double(3 * (l + 1)); });
+  out << "      </Polys>\n      <CellData Scalars=\"stress_1\" Tensors=\"stress\">\n";
+  auto scalar = [&](const char* name, const Eigen::VectorXd& v) {
+    data_array(out, "Float64", name, 1, m,
+               [&](std::size_t l, int) { return v[static_cast<Eigen::Index>(cells[l])]; });
+  };
+  scalar("area_stretch", f.area_stretch);
+  scalar("thickness", f.thickness);
+  scalar("stretch_1", f.stretch_1);
+  scalar("stretch_2", f.stretch_2);
+  data_array(out, "Float64", "stretch_direction_1", 3, m,
+             [&](std::size_t l, int c) { return f.direction_1[cells[l]][c]; });
+  data_array(out, "Float64", "tension", 9, m,
+             [&](std::size_t l, int c) { return f.tension[cells[l]](c / 3, c % 3); });
+  data_array(out, "Float64", "stress", 9, m,
+             [&](std::size_t l, int c) { return f.stress[cells[l]](c / 3, c % 3); });
+  scalar("stress_1", f.stress_1);
+  scalar("stress_2", f.stress_2);
+  if (f.stress_hoop.size() > 0) {
+    scalar("stress_hoop", f.stress_hoop);
+    scalar("stress_axial", f.stress_axial);
+  }
+  data_array(out, "UInt8", "layer", 1, m, [&](std::size_t l, int) {
+    return double(scene.particles.layer[static_cast<std::size_t>(topo.triangles[cells[l]][0])]);
+  });
+  out << "      </CellData>\n    </Piece>\n  </PolyData>\n</VTKFile>\n";
+  finish(out, path);
+}
+
+void write_multiblock_vtm(const std::string& path, const std::vector<std::string>& files,
+                          const std::vector<std::string>& names) {
+  auto out = open(path);
+  out << "<?xml version=\"1.0\"?>\n"
+         "<VTKFile type=\"vtkMultiBlockDataSet\" version=\"1.0\" byte_order=\"LittleEndian\">\n"
+         "  <vtkMultiBlockDataSet>\n";
+  for (std::size_t k = 0; k < files.size(); ++k)
+    out << "    <DataSet index=\"" << k << "\" name=\"" << names[k] << "\" file=\"" << files[k]
+        << "\"/>\n";
+  out << "  </vtkMultiBlockDataSet>\n</VTKFile>\n";
   finish(out, path);
 }
 
@@ -175,7 +364,7 @@ void PvdSeries::write() const {
 
 VtkSeriesWriter::VtkSeriesWriter(std::string directory)
     : directory_(std::move(directory)), particles_(directory_ + "/particles.pvd"),
-      bonds_(directory_ + "/bonds.pvd") {
+      bonds_(directory_ + "/bonds.pvd"), surface_(directory_ + "/surface.pvd") {
   std::filesystem::create_directories(directory_);
 }
 
@@ -187,8 +376,28 @@ void VtkSeriesWriter::write(const Scene& scene, double time) {
   std::snprintf(name, sizeof name, "bonds_%04d.vtp", count_);
   write_bonds_vtp(directory_ + "/" + name, scene);
   bonds_.add(time, name);
+  const int n_layers =
+      scene.particles.layer.empty()
+          ? 1
+          : 1 + *std::max_element(scene.particles.layer.begin(), scene.particles.layer.end());
+  if (n_layers == 1) {
+    std::snprintf(name, sizeof name, "surface_%04d.vtp", count_);
+    write_surface_vtp(directory_ + "/" + name, scene);
+  } else { // one block per layer
+    std::vector<std::string> files, names;
+    for (int l = 0; l < n_layers; ++l) {
+      std::snprintf(name, sizeof name, "surface_%04d_layer%d.vtp", count_, l);
+      write_surface_vtp(directory_ + "/" + name, scene, l);
+      files.push_back(name);
+      names.push_back("layer " + std::to_string(l));
+    }
+    std::snprintf(name, sizeof name, "surface_%04d.vtm", count_);
+    write_multiblock_vtm(directory_ + "/" + name, files, names);
+  }
+  surface_.add(time, name);
   particles_.write();
   bonds_.write();
+  surface_.write();
   ++count_;
 }
 

@@ -212,6 +212,23 @@ void AreaConstraint::add_virial(const Positions& x, const Eigen::VectorXd& weigh
   }
 }
 
+void AreaConstraint::add_particle_virials(const Positions& x,
+                                          std::vector<Eigen::Matrix3d>& virials) const {
+  Vector3d g[3];
+  for (std::size_t t = 0; t < tri_.size(); ++t) {
+    const auto& v = tri_[t];
+    const Vector3d p[3] = {x.col(v[0]), x.col(v[1]), x.col(v[2])};
+    const double a = terms::triangle_area_gradient(p[0], p[1], p[2], g);
+    const double dua = k_a_ * h_[t] * (a - a0_[t]) / a0_[t];
+    const Vector3d c = (p[0] + p[1] + p[2]) / 3.0;
+    Eigen::Matrix3d w = Eigen::Matrix3d::Zero();
+    for (int k = 0; k < 3; ++k)
+      w -= (dua / 3.0) * (p[k] - c) * g[k].transpose();
+    for (int k = 0; k < 3; ++k)
+      virials[static_cast<std::size_t>(v[k])] += w;
+  }
+}
+
 std::optional<std::string> AreaConstraint::check(const Positions& x) const {
   for (std::size_t t = 0; t < tri_.size(); ++t) {
     const auto& v = tri_[t];

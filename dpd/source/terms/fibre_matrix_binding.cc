@@ -94,6 +94,22 @@ void FibreMatrixBinding::add_virial(const Positions& x, const Eigen::VectorXd& w
   }
 }
 
+void FibreMatrixBinding::add_particle_virials(const Positions& x,
+                                              std::vector<Eigen::Matrix3d>& virials) const {
+  for (std::size_t b = 0; b < p_.size(); ++b) {
+    const auto& p = p_[b];
+    const auto& w = w_[b];
+    const Vector3d kd =
+        k_ * (w[0] * x.col(p[0]) + w[1] * x.col(p[1]) + w[2] * x.col(p[2]) + w[3] * x.col(p[3]));
+    const Vector3d c = 0.25 * (x.col(p[0]) + x.col(p[1]) + x.col(p[2]) + x.col(p[3]));
+    Eigen::Matrix3d we = Eigen::Matrix3d::Zero();
+    for (int k = 0; k < 4; ++k)
+      we -= (0.25 * w[k]) * (x.col(p[k]) - c) * kd.transpose();
+    for (int k = 0; k < 4; ++k)
+      virials[static_cast<std::size_t>(p[k])] += we;
+  }
+}
+
 double FibreMatrixBinding::max_distance(const Positions& x) const {
   double m = 0.0;
   for (std::size_t b = 0; b < p_.size(); ++b) {

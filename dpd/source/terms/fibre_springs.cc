@@ -184,6 +184,22 @@ void FibreSprings::add_virial(const Positions& x, const Eigen::VectorXd& weight,
   }
 }
 
+void FibreSprings::add_particle_virials(const Positions& x,
+                                        std::vector<Eigen::Matrix3d>& virials) const {
+  double phi, d1, d2;
+  for (std::size_t b = 0; b < bonds_.size(); ++b) {
+    const int i = bonds_[b][0], j = bonds_[b][1];
+    const Vector3d d = x.col(i) - x.col(j);
+    const double l = d.norm();
+    if (l * inv_l0_[b] <= 1.0)
+      continue;
+    law(l, inv_l0_[b], v0k1_[b], k2_[b], phi, d1, d2);
+    const Eigen::Matrix3d w = (-0.5 * d1 / l) * d * d.transpose();
+    virials[static_cast<std::size_t>(i)] += w;
+    virials[static_cast<std::size_t>(j)] += w;
+  }
+}
+
 std::optional<std::string> FibreSprings::check(const Positions& x) const {
   std::size_t n_bad = 0, first = 0;
   double worst = 0.0;

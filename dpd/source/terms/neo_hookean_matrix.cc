@@ -156,6 +156,30 @@ void NeoHookeanMatrix::add_virial(const Positions& x, const Eigen::VectorXd& wei
   }
 }
 
+void NeoHookeanMatrix::add_particle_virials(const Positions& x,
+                                            std::vector<Eigen::Matrix3d>& virials) const {
+  for (std::size_t s = 0; s < springs_.size(); ++s) {
+    const int i = springs_[s][0], j = springs_[s][1];
+    const Vector3d d = x.col(i) - x.col(j);
+    const Eigen::Matrix3d w = (-0.5 * k_[s]) * d * d.transpose();
+    virials[static_cast<std::size_t>(i)] += w;
+    virials[static_cast<std::size_t>(j)] += w;
+  }
+  Vector3d g[3];
+  for (std::size_t t = 0; t < tri_.size(); ++t) {
+    const auto& v = tri_[t];
+    const Vector3d p[3] = {x.col(v[0]), x.col(v[1]), x.col(v[2])};
+    const double a = terms::triangle_area_gradient(p[0], p[1], p[2], g);
+    const double dua = -2.0 * c_[t] / (a * a * a);
+    const Vector3d c = (p[0] + p[1] + p[2]) / 3.0;
+    Eigen::Matrix3d w = Eigen::Matrix3d::Zero();
+    for (int k = 0; k < 3; ++k)
+      w -= (dua / 3.0) * (p[k] - c) * g[k].transpose();
+    for (int k = 0; k < 3; ++k)
+      virials[static_cast<std::size_t>(v[k])] += w;
+  }
+}
+
 std::optional<std::string> NeoHookeanMatrix::check(const Positions& x) const {
   for (std::size_t t = 0; t < tri_.size(); ++t) {
     const auto& v = tri_[t];

@@ -36,6 +36,9 @@ struct ModelResult {
   /// run_cases(): the result is that of this (earlier) case, whose inputs were equal; the
   /// wall time is that run's (summary.json reports 0 for this case).
   std::string reused_from;
+  /// A folder of field output (the FE's VTU series) that write_case_outputs() moves into the case
+  /// folder; empty if none.
+  std::string vtk_staging;
   bool ok() const { return status == "ok"; }
 };
 

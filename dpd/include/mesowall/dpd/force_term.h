@@ -67,6 +67,25 @@ class ForceTerm {
   virtual void add_virial(const Positions& x, const Eigen::VectorXd& weight,
                           Eigen::Matrix3d& virial) const {}
 
+  /// Adds each particle's share of the virial to virials[i] (size n): the sum over the term's
+  /// elements e that contain particle i of W_e / n_e, W_e = sum_{k in e} (x_k - c_e) (x) f_k^e
+  /// and n_e the element's particle count (the per-atom virial of LAMMPS' compute stress/atom).
+  /// The shares sum to add_virial() with unit weights; they give the local membrane stress of the
+  /// wall output (io/vtk.h). Default: add_virial() with a unit weight on particle i alone, once
+  /// per particle (exact by the definition of the weights, n times the cost of one virial); the
+  /// matrix, fibre and binding terms override it with one pass over their elements.
+  virtual void add_particle_virials(const Positions& x,
+                                    std::vector<Eigen::Matrix3d>& virials) const {
+    if (!has_virial())
+      return;
+    Eigen::VectorXd weight = Eigen::VectorXd::Zero(x.cols());
+    for (Eigen::Index i = 0; i < x.cols(); ++i) {
+      weight[i] = 1.0;
+      add_virial(x, weight, virials[static_cast<std::size_t>(i)]);
+      weight[i] = 0.0;
+    }
+  }
+
   /// False for external loads (pressure, edge forces): their total force is not zero.
   virtual bool is_internal() const { return true; }
 
