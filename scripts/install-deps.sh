@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages mesowall needs (as root), only if something is missing.
 set -euo pipefail
+# python3-vtk9: the tests load every VTK file with VTK's own readers and the pipeline renders the
+# walls (off-screen under xvfb-run: xvfb, xauth); chromium: a test loads report.html headless.
 pkgs=(build-essential cmake libdeal.ii-dev libeigen3-dev libgtest-dev googletest libbenchmark-dev
-      python3-matplotlib python3-numpy)
+      python3-matplotlib python3-numpy python3-vtk9 xvfb xauth chromium)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -31,3 +31,10 @@ add_subdirectory(continuum)
 if(MESOWALL_WITH_DEALII)
   add_subdirectory(compare)
 endif()
+
+# The report page in headless Chromium (tests/tools/test_report_page.py: compare/plots/
+# report_html.py, every image decoded; a missing figure stops the page).
+add_test(NAME compare-report-page-in-chromium
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/tools/test_report_page.py
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(compare-report-page-in-chromium PROPERTIES LABELS compare TIMEOUT 300)

@@ -1,11 +1,13 @@
 #!/usr/bin/python3
 """Every plot of a results folder: for each case folder (one with model CSVs) its figure and
-difference plot; every convergence_*.csv and work_precision*.csv found anywhere below.
+difference plot; every convergence_*.csv and work_precision*.csv found anywhere below; the
+rendered walls of every case with a VTK series (render_walls.py: walls.png, peel_surface.png).
 
 Usage: /usr/bin/python3 compare/plots/plot_all.py RESULTS_DIR
 Prints the PNG paths it wrote, one per line."""
 
 import os
+import subprocess
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -39,6 +41,14 @@ def main(argv):
             if out:
                 print(out)
                 n += 1
+    render = os.path.join(os.path.dirname(os.path.abspath(__file__)), "render_walls.py")
+    r = subprocess.run([sys.executable, render, root], capture_output=True, text=True)
+    sys.stderr.write(r.stderr)
+    for line in r.stdout.splitlines():
+        print(line)
+        n += 1
+    if r.returncode != 0:
+        print(f"plot_all: render_walls.py failed (exit {r.returncode})", file=sys.stderr)
     print(f"plot_all: {n} figures", file=sys.stderr)
     return 0
 

@@ -15,6 +15,32 @@ import mesowall_plots as mp  # noqa: E402
 from mesowall_plots import plt  # noqa: E402
 
 
+AXIAL = "axial_force_mN"
+MMHG_KPA = 0.133322
+
+
+def open_tube_scale(models, load):
+    """For an open tube (the membrane's axial force is zero by definition along a pressure path):
+    a function (model data, row) -> pi r_in^2 P (mN), the pressure's end force on the lumen, to
+    judge the residual axial force by; None otherwise."""
+    if load not in ("P_kPa", "P_mmHg"):
+        return None
+    ref = models.get("membrane") or models.get("thickwall")
+    if ref is None or AXIAL not in ref[0] or "r_in_mm" not in ref[0]:
+        return None
+    if any(abs(v) > 1e-9 for v in ref[1][AXIAL]):
+        return None
+    unit = MMHG_KPA if load == "P_mmHg" else 1.0
+
+    def scale(data, k):
+        P = data[load][k] * unit
+        r = data["r_in_mm"][k] if "r_in_mm" in data else mp.interp(
+            data[load][k], ref[1][load], ref[1]["r_in_mm"])
+        return math.pi * r * r * P
+
+    return scale
+
+
 def plot_case(case_dir):
     models = mp.load_models(case_dir)
     if not models:
@@ -27,6 +53,20 @@ def plot_case(case_dir):
         return []
     load = next(iter(models.values()))[0][0]
     written = []
+    axial_scale = open_tube_scale(models, load)
+    axial_label = "axial force / (π r_in² P)"
+
+    def normalised(data, q):
+        """(x, y) of a curve; an open tube's axial force over pi r_in^2 P (P > 0 only)."""
+        if q != AXIAL or axial_scale is None:
+            return data[load], data[q]
+        xs, ys = [], []
+        for k, (x, v) in enumerate(zip(data[load], data[q])):
+            sc = axial_scale(data, k)
+            if sc > 0 and math.isfinite(sc):
+                xs.append(x)
+                ys.append(v / sc)
+        return xs, ys
 
     # Paper-style figure.
     fig, axes = plt.subplots(1, len(qs), figsize=(4.2 * len(qs), 3.6), squeeze=False)
@@ -37,9 +77,9 @@ def plot_case(case_dir):
             cols, data = models[key]
             if q not in cols or cols[0] != load:
                 continue
-            ax.plot(data[load], data[q], label=label, **style)
+            ax.plot(*normalised(data, q), label=label, **style)
         ax.set_xlabel(mp.LABELS.get(load, load))
-        ax.set_ylabel(mp.LABELS.get(q, q))
+        ax.set_ylabel(axial_label if q == AXIAL and axial_scale else mp.LABELS.get(q, q))
         ax.grid(alpha=0.3)
     axes[0][0].legend(fontsize=7)
     fig.suptitle(name, fontsize=10)
@@ -61,11 +101,14 @@ def plot_case(case_dir):
                 if q not in cols or cols[0] != load:
                     continue
                 xs, ds = [], []
-                for x, v in zip(data[load], data[q]):
+                for k, (x, v) in enumerate(zip(data[load], data[q])):
                     r = mp.interp(x, rdata[load], rdata[q])
                     if not math.isfinite(r):
                         continue
-                    scale = rng if q in mp.RANGE_NORMED else abs(r)
+                    if q == AXIAL and axial_scale is not None:
+                        scale = axial_scale(data, k)
+                    else:
+                        scale = rng if q in mp.RANGE_NORMED else abs(r)
                     if scale > 0:
                         xs.append(x)
                         ds.append(100.0 * (v - r) / scale)
@@ -77,8 +120,11 @@ def plot_case(case_dir):
                     ax.plot(xs, ds, label=label, **st)
             ax.axhline(0.0, color="black", linewidth=0.8)
             ax.set_xlabel(mp.LABELS.get(load, load))
-            norm = "% of range" if q in mp.RANGE_NORMED else "%"
-            ax.set_ylabel(f"Δ {mp.LABELS.get(q, q)} ({norm})")
+            if q == AXIAL and axial_scale is not None:
+                ax.set_ylabel("Δ axial force (% of π r_in² P)")
+            else:
+                norm = "% of range" if q in mp.RANGE_NORMED else "%"
+                ax.set_ylabel(f"Δ {mp.LABELS.get(q, q)} ({norm})")
             ax.grid(alpha=0.3)
         axes[0][0].legend(fontsize=7)
         fig.suptitle(f"{name}: difference to the {ref_key} solution", fontsize=10)

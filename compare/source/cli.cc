@@ -9,6 +9,7 @@
 #include "mesowall/compare/convergence.h"
 #include "mesowall/compare/peel_case.h"
 #include "mesowall/compare/report.h"
+#include "mesowall/compare/report_page.h"
 #include "mesowall/compare/runner.h"
 
 #include <algorithm>
@@ -321,6 +322,10 @@ int cmd_verify(const Args& a, std::ostream& out, std::ostream& err) {
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     write_report(a.out, data);
     out << "report: " << (fs::path(a.out) / "report.md").string() << std::endl;
+    if (make_report_page(a.out))
+      out << "report: " << (fs::path(a.out) / "report.html").string() << std::endl;
+    else
+      err << "mesowall verify: report.html was not written (see above)" << std::endl;
   } catch (const std::exception& e) {
     err << "mesowall verify: report skipped: " << e.what() << std::endl;
   }

@@ -5,3 +5,8 @@ foreach(target ${MESOWALL_PART_TESTS})
   target_compile_definitions(${target} PRIVATE MESOWALL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   mesowall_use_dealii(${target})
 endforeach()
+# test_run_outputs runs the program itself (MPI initialised there, and under mpirun).
+if(TARGET compare-test_run_outputs)
+  target_compile_definitions(compare-test_run_outputs PRIVATE MESOWALL_PROGRAM="$<TARGET_FILE:mesowall>")
+  add_dependencies(compare-test_run_outputs mesowall)
+endif()

@@ -1,6 +1,7 @@
 /// @file test_fe_output.cc
 /// @brief FE outputs and inputs: VTU/PVTU/PVD files per load step naming the displacement,
-/// Cauchy stress, J and fibre-stretch arrays; a Gmsh .msh quarter ring (written with deal.II's
+/// Cauchy stress, J, fibre-stretch and material-id arrays, every one loaded by VTK's own XML
+/// readers (tests/tools/check_vtk.py); a Gmsh .msh quarter ring (written with deal.II's
 /// GridOut::write_msh) solved by solve_mesh equals the tube driver on the same mesh.
 
 #include "mesowall/continuum/fe/fe_problem.h"
@@ -12,6 +13,8 @@
 #include <deal.II/grid/tria.h>
 
 #include <gtest/gtest.h>
+
+#include "../tools/vtk_check_support.h"
 
 #include <cmath>
 #include <cstdio>
@@ -60,15 +63,15 @@ TEST(FeOutput, TubeWritesVtuPerLoadStepWithDisplacementStressJAndFibreStretches)
   pb.n_radial = 1;
   pb.n_circumferential = 4;
   pb.options.output_dir = dir.string();
-  pb.options.output_name = "tube";
+  pb.options.output_name = "fe"; // the checker knows fe_* files by name
   const fe::FeRun run = fe::solve_tube(pb, MPI_COMM_WORLD);
   ASSERT_EQ(run.table.rows.size(), 2u);
   const auto pvtu = files_with(dir, ".pvtu");
   const auto vtu = files_with(dir, ".vtu");
   EXPECT_EQ(pvtu.size(), pb.loads.size()); // one record per load step
   EXPECT_GE(vtu.size(), pb.loads.size());
-  ASSERT_TRUE(fs::exists(dir / "tube.pvd"));
-  const std::string pvd = read_all(dir / "tube.pvd");
+  ASSERT_TRUE(fs::exists(dir / "fe.pvd"));
+  const std::string pvd = read_all(dir / "fe.pvd");
   for (const auto& p : pvtu) {
     EXPECT_NE(pvd.find(p.filename().string()), std::string::npos) << p;
     const std::string text = read_all(p);
@@ -80,7 +83,11 @@ TEST(FeOutput, TubeWritesVtuPerLoadStepWithDisplacementStressJAndFibreStretches)
     const std::string text = read_all(v);
     EXPECT_NE(text.find("UnstructuredGrid"), std::string::npos) << v;
     EXPECT_NE(text.find("fibre_stretch_1"), std::string::npos) << v;
+    EXPECT_NE(text.find("material_id"), std::string::npos) << v;
   }
+  const auto check = mesowall::test::check_vtk("--require fe --require pvtu --require pvd '" +
+                                               (dir / "fe.pvd").string() + "'");
+  EXPECT_EQ(check.status, 0) << check.output;
   fs::remove_all(dir);
 }
 

@@ -2,7 +2,7 @@
 """Loads VTK XML files with VTK's own readers (python3-vtk9, the library ParaView is built on)
 and fails on any reader error, empty dataset, missing array or non-finite value.
 
-Usage: /usr/bin/python3 tests/tools/check_vtk.py [--require KIND] PATH...
+Usage: /usr/bin/python3 tests/tools/check_vtk.py [--require KIND ...] PATH...
 PATH: files (.vtu .vtp .pvtu .vtm .pvd) or folders (every such file below them). A .pvd is
 parsed as XML and each dataset it lists must exist and load. Arrays required by file name:
 particles_* / bonds_* / surface_* (DPD) and fe_* (FE), see REQUIRED below. --require KIND
@@ -38,9 +38,9 @@ REQUIRED = {
     "surface_": (["displacement"],
                  ["area_stretch", "thickness", "stretch_1", "stretch_2", "stretch_direction_1",
                   "tension", "stress", "stress_1", "stress_2", "layer"]),
-    "fe_": (["displacement"],
-            ["sigma_xx", "sigma_yy", "sigma_zz", "sigma_xy", "sigma_yz", "sigma_xz", "J",
-             "fibre_stretch_0", "material_id"]),
+    # deal.II's DataOut writes cell-wise fields as point data of each cell's patch.
+    "fe_": (["displacement", "sigma_xx", "sigma_yy", "sigma_zz", "sigma_xy", "sigma_yz",
+             "sigma_xz", "J", "fibre_stretch_0", "material_id"], []),
 }
 # Arrays that may hold NaN by design (bond force where the scene has no such term).
 MAY_BE_NAN = {"force"}
@@ -197,8 +197,10 @@ def main(argv):
     for k in required:
         if k not in checker.kinds:
             checker.fail(",".join(paths), f"no file of kind '{k}' was found")
-    for p in checker.problems:
+    for p in checker.problems[:30]:
         print("check_vtk: " + p, file=sys.stderr)
+    if len(checker.problems) > 30:
+        print(f"check_vtk: ... and {len(checker.problems) - 30} more", file=sys.stderr)
     print(f"check_vtk: {checker.n_files} files, {len(checker.problems)} problems")
     return 1 if checker.problems else 0
 
