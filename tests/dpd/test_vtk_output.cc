@@ -495,7 +495,7 @@ TEST(VtkOutput, SurfaceOfAStretchedNeoHookeanSheetCarriesTheExactMembraneStress)
 }
 
 // The per-particle virial of every term equals its definition: add_virial() with a unit weight on
-// that particle alone (ForceTerm's default), on a perturbed wlc_pow sheet with fibres and binding
+// that particle alone (ForceTerm::add_particle_virials_from_weights), on a perturbed wlc_pow sheet with fibres and binding
 // and on the neo-Hookean matrix.
 TEST(VtkOutput, ParticleVirialsOfEveryTermEqualTheWeightedVirialOfEachParticle) {
   Scene a = deformed_sheet();
@@ -514,7 +514,7 @@ TEST(VtkOutput, ParticleVirialsOfEveryTermEqualTheWeightedVirialOfEachParticle) 
       const auto n = static_cast<std::size_t>(x.cols());
       std::vector<Eigen::Matrix3d> fast(n, Eigen::Matrix3d::Zero()), slow = fast;
       term->add_particle_virials(x, fast);
-      term->ForceTerm::add_particle_virials(x, slow);
+      term->add_particle_virials_from_weights(x, slow);
       Eigen::Matrix3d total = Eigen::Matrix3d::Zero(), sum = Eigen::Matrix3d::Zero();
       term->add_virial(x, Eigen::VectorXd::Ones(x.cols()), total);
       double scale = 0.0;
@@ -588,13 +588,14 @@ double surface_hoop_error(int refinement) {
 
 } // namespace
 
-// Hoop balance from the surface stress, the faceting error second order: about -(pi/N)^2 from
-// the chord springs' virial plus the load's faceting (the cut-force measurement of the same tube
-// is -1.15 % at N = 20, test_hoop_two_fibre_tube.cc).
+// Hoop balance from the surface stress, the faceting error second order in 1/N (N particles per
+// ring): the cut-force measurement of the same tube is -1.15 % at N = 20
+// (test_hoop_two_fibre_tube.cc); the per-particle estimate averages over a vertex's neighbourhood
+// and is -3.1 % there.
 TEST(VtkOutput, SurfaceStressOfThePressurisedTable1TubeBalancesTheHoopLoadToSecondOrder) {
   const double e0 = surface_hoop_error(0), e1 = surface_hoop_error(1);
-  EXPECT_LT(std::abs(e0), 0.05);  // measured -3.84 %
-  EXPECT_LT(std::abs(e1), 0.0125); // measured -0.96 %
+  EXPECT_LT(std::abs(e0), 0.05);  // measured -3.10 %
+  EXPECT_LT(std::abs(e1), 0.0125); // measured -0.77 %
   EXPECT_GT(e0 / e1, 3.0); // second order: 4
   EXPECT_LT(e0 / e1, 5.0);
 }

@@ -183,21 +183,8 @@ SurfaceFields surface_fields(const Scene& scene) {
   s.tension.resize(nt);
   s.stress.resize(nt);
 
-  // Per-particle virials of the wall's own (in-plane) internal terms.
-  std::vector<Matrix3d> virial(n, Matrix3d::Zero());
-  for (const auto& term : scene.terms)
-    if (term->is_internal() && term->has_virial() && term->name() != "layer_bonds")
-      term->add_particle_virials(x, virial);
-  // A fibre particle's share goes to its binding triangle's vertices.
-  for (const auto& b : topo.bindings) {
-    const auto f = static_cast<std::size_t>(b.particle);
-    const auto& t = topo.triangles[static_cast<std::size_t>(b.triangle)];
-    for (int k = 0; k < 3; ++k)
-      virial[static_cast<std::size_t>(t[static_cast<std::size_t>(k)])] += b.bary[k] * virial[f];
-    virial[f].setZero();
-  }
   std::vector<double> area(nt), vertex_area(n, 0.0);
-  std::vector<Vector3d> normal(nt), vertex_normal(n, Vector3d::Zero());
+  std::vector<Vector3d> normal(nt), particle_normal(n, Vector3d::Zero());
   for (std::size_t t = 0; t < nt; ++t) {
     const auto& v = topo.triangles[t];
     const Vector3d c = (x.col(v[1]) - x.col(v[0])).cross(x.col(v[2]) - x.col(v[0]));
@@ -206,22 +193,69 @@ SurfaceFields surface_fields(const Scene& scene) {
     for (int k = 0; k < 3; ++k) {
       const auto i = static_cast<std::size_t>(v[static_cast<std::size_t>(k)]);
       vertex_area[i] += area[t] / 3.0;
-      vertex_normal[i] += c; // area-weighted
+      particle_normal[i] += c; // area-weighted
     }
   }
-  for (auto& nv : vertex_normal)
+  for (auto& nv : particle_normal)
     if (nv.norm() > 0.0)
       nv.normalize();
+  // A fibre particle: its binding triangle's vertex normals interpolated (barycentric), so that a
+  // fibre particle on a vertex shares that vertex's tangent plane.
+  for (const auto& b : topo.bindings) {
+    const auto& t = topo.triangles[static_cast<std::size_t>(b.triangle)];
+    Vector3d nf = Vector3d::Zero();
+    for (int k = 0; k < 3; ++k)
+      nf += b.bary[k] * particle_normal[static_cast<std::size_t>(t[static_cast<std::size_t>(k)])];
+    particle_normal[static_cast<std::size_t>(b.particle)] = nf.normalized();
+  }
   // The rotation that turns unit vector a into unit vector b about a x b (Rodrigues): carries a
-  // vertex's tension from its own tangent plane into its triangle's on a curved wall.
+  // tension tensor from one tangent plane of the curved wall into another (identity if either is
+  // unknown).
   auto rotation = [](const Vector3d& a, const Vector3d& b) {
-    const Vector3d w = a.cross(b);
     const double c = a.dot(b);
+    if (a.squaredNorm() == 0.0 || b.squaredNorm() == 0.0 || c <= -0.999)
+      return Matrix3d(Matrix3d::Identity());
+    const Vector3d w = a.cross(b);
     Matrix3d K;
     K << 0.0, -w.z(), w.y(), w.z(), 0.0, -w.x(), -w.y(), w.x(), 0.0;
-    return c > -0.999 ? Matrix3d(Matrix3d::Identity() + K + K * K / (1.0 + c))
-                      : Matrix3d(Matrix3d::Identity());
+    return Matrix3d(Matrix3d::Identity() + K + K * K / (1.0 + c));
   };
+
+  // Per-particle virials of the wall's own (in-plane) internal terms, each element's share moved
+  // from the element's tangent plane (normal: the mean of its particles') into the particle's: a
+  // chord spring of a faceted ring then adds its whole tension to the hoop direction.
+  std::vector<Matrix3d> virial(n, Matrix3d::Zero());
+  for (const auto& term : scene.terms) {
+    if (!term->is_internal() || !term->has_virial() || term->name() == "layer_bonds")
+      continue;
+    if (!term->has_element_virials()) {
+      term->add_particle_virials(x, virial);
+      continue;
+    }
+    term->for_each_element_virial(x, [&](const int* p, int m, const Matrix3d& w) {
+      Vector3d ne = Vector3d::Zero();
+      for (int k = 0; k < m; ++k)
+        ne += particle_normal[static_cast<std::size_t>(p[k])];
+      if (ne.norm() > 0.0)
+        ne.normalize();
+      for (int k = 0; k < m; ++k) {
+        const auto i = static_cast<std::size_t>(p[k]);
+        const Matrix3d R = rotation(ne, particle_normal[i]);
+        virial[i] += R * w * R.transpose() / m;
+      }
+    });
+  }
+  // A fibre particle's share goes to its binding triangle's vertices (barycentric weights).
+  for (const auto& b : topo.bindings) {
+    const auto f = static_cast<std::size_t>(b.particle);
+    const auto& t = topo.triangles[static_cast<std::size_t>(b.triangle)];
+    for (int k = 0; k < 3; ++k) {
+      const auto i = static_cast<std::size_t>(t[static_cast<std::size_t>(k)]);
+      const Matrix3d R = rotation(particle_normal[f], particle_normal[i]);
+      virial[i] += b.bary[k] * R * virial[f] * R.transpose();
+    }
+    virial[f].setZero();
+  }
   const bool tube = topo.groups.count("z_min") && topo.groups.count("z_max");
   if (tube) {
     s.stress_hoop.resize(static_cast<Eigen::Index>(nt));
@@ -253,7 +287,7 @@ SurfaceFields surface_fields(const Scene& scene) {
     Matrix3d N = Matrix3d::Zero();
     for (int k = 0; k < 3; ++k) {
       const auto i = static_cast<std::size_t>(v[static_cast<std::size_t>(k)]);
-      const Matrix3d R = rotation(vertex_normal[i], normal[t]);
+      const Matrix3d R = rotation(particle_normal[i], normal[t]);
       N -= R * virial[i] * R.transpose() / (3.0 * vertex_area[i]);
     }
     N = 0.5 * (N + N.transpose()).eval();

@@ -212,8 +212,8 @@ void AreaConstraint::add_virial(const Positions& x, const Eigen::VectorXd& weigh
   }
 }
 
-void AreaConstraint::add_particle_virials(const Positions& x,
-                                          std::vector<Eigen::Matrix3d>& virials) const {
+void AreaConstraint::for_each_element_virial(const Positions& x,
+                                             const ElementVirialSink& sink) const {
   Vector3d g[3];
   for (std::size_t t = 0; t < tri_.size(); ++t) {
     const auto& v = tri_[t];
@@ -223,9 +223,8 @@ void AreaConstraint::add_particle_virials(const Positions& x,
     const Vector3d c = (p[0] + p[1] + p[2]) / 3.0;
     Eigen::Matrix3d w = Eigen::Matrix3d::Zero();
     for (int k = 0; k < 3; ++k)
-      w -= (dua / 3.0) * (p[k] - c) * g[k].transpose();
-    for (int k = 0; k < 3; ++k)
-      virials[static_cast<std::size_t>(v[k])] += w;
+      w -= dua * (p[k] - c) * g[k].transpose();
+    sink(v.data(), 3, w);
   }
 }
 

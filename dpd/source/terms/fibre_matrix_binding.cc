@@ -94,8 +94,8 @@ void FibreMatrixBinding::add_virial(const Positions& x, const Eigen::VectorXd& w
   }
 }
 
-void FibreMatrixBinding::add_particle_virials(const Positions& x,
-                                              std::vector<Eigen::Matrix3d>& virials) const {
+void FibreMatrixBinding::for_each_element_virial(const Positions& x,
+                                                 const ElementVirialSink& sink) const {
   for (std::size_t b = 0; b < p_.size(); ++b) {
     const auto& p = p_[b];
     const auto& w = w_[b];
@@ -104,9 +104,8 @@ void FibreMatrixBinding::add_particle_virials(const Positions& x,
     const Vector3d c = 0.25 * (x.col(p[0]) + x.col(p[1]) + x.col(p[2]) + x.col(p[3]));
     Eigen::Matrix3d we = Eigen::Matrix3d::Zero();
     for (int k = 0; k < 4; ++k)
-      we -= (0.25 * w[k]) * (x.col(p[k]) - c) * kd.transpose();
-    for (int k = 0; k < 4; ++k)
-      virials[static_cast<std::size_t>(p[k])] += we;
+      we -= w[k] * (x.col(p[k]) - c) * kd.transpose();
+    sink(p.data(), 4, we);
   }
 }
 

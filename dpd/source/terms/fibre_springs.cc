@@ -184,19 +184,16 @@ void FibreSprings::add_virial(const Positions& x, const Eigen::VectorXd& weight,
   }
 }
 
-void FibreSprings::add_particle_virials(const Positions& x,
-                                        std::vector<Eigen::Matrix3d>& virials) const {
+void FibreSprings::for_each_element_virial(const Positions& x,
+                                           const ElementVirialSink& sink) const {
   double phi, d1, d2;
   for (std::size_t b = 0; b < bonds_.size(); ++b) {
-    const int i = bonds_[b][0], j = bonds_[b][1];
-    const Vector3d d = x.col(i) - x.col(j);
+    const Vector3d d = x.col(bonds_[b][0]) - x.col(bonds_[b][1]);
     const double l = d.norm();
     if (l * inv_l0_[b] <= 1.0)
       continue;
     law(l, inv_l0_[b], v0k1_[b], k2_[b], phi, d1, d2);
-    const Eigen::Matrix3d w = (-0.5 * d1 / l) * d * d.transpose();
-    virials[static_cast<std::size_t>(i)] += w;
-    virials[static_cast<std::size_t>(j)] += w;
+    sink(bonds_[b].data(), 2, (-d1 / l) * d * d.transpose());
   }
 }
 

@@ -156,14 +156,11 @@ void NeoHookeanMatrix::add_virial(const Positions& x, const Eigen::VectorXd& wei
   }
 }
 
-void NeoHookeanMatrix::add_particle_virials(const Positions& x,
-                                            std::vector<Eigen::Matrix3d>& virials) const {
+void NeoHookeanMatrix::for_each_element_virial(const Positions& x,
+                                               const ElementVirialSink& sink) const {
   for (std::size_t s = 0; s < springs_.size(); ++s) {
-    const int i = springs_[s][0], j = springs_[s][1];
-    const Vector3d d = x.col(i) - x.col(j);
-    const Eigen::Matrix3d w = (-0.5 * k_[s]) * d * d.transpose();
-    virials[static_cast<std::size_t>(i)] += w;
-    virials[static_cast<std::size_t>(j)] += w;
+    const Vector3d d = x.col(springs_[s][0]) - x.col(springs_[s][1]);
+    sink(springs_[s].data(), 2, -k_[s] * d * d.transpose());
   }
   Vector3d g[3];
   for (std::size_t t = 0; t < tri_.size(); ++t) {
@@ -174,9 +171,8 @@ void NeoHookeanMatrix::add_particle_virials(const Positions& x,
     const Vector3d c = (p[0] + p[1] + p[2]) / 3.0;
     Eigen::Matrix3d w = Eigen::Matrix3d::Zero();
     for (int k = 0; k < 3; ++k)
-      w -= (dua / 3.0) * (p[k] - c) * g[k].transpose();
-    for (int k = 0; k < 3; ++k)
-      virials[static_cast<std::size_t>(v[k])] += w;
+      w -= dua * (p[k] - c) * g[k].transpose();
+    sink(v.data(), 3, w);
   }
 }
 

@@ -311,17 +311,14 @@ void WlcPowSprings::add_virial(const Positions& x, const Eigen::VectorXd& weight
   }
 }
 
-void WlcPowSprings::add_particle_virials(const Positions& x,
-                                         std::vector<Eigen::Matrix3d>& virials) const {
+void WlcPowSprings::for_each_element_virial(const Positions& x,
+                                            const ElementVirialSink& sink) const {
   double u, d1, d2;
   for (std::size_t s = 0; s < springs_.size(); ++s) {
-    const int i = springs_[s][0], j = springs_[s][1];
-    const Vector3d d = x.col(i) - x.col(j);
+    const Vector3d d = x.col(springs_[s][0]) - x.col(springs_[s][1]);
     const double l = d.norm();
     law(l, lmax_[s], a_[s], kp_[s], m_, u, d1, d2);
-    const Eigen::Matrix3d w = (-0.5 * d1 / l) * d * d.transpose();
-    virials[static_cast<std::size_t>(i)] += w;
-    virials[static_cast<std::size_t>(j)] += w;
+    sink(springs_[s].data(), 2, (-d1 / l) * d * d.transpose());
   }
 }
 

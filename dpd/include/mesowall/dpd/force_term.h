@@ -6,6 +6,7 @@
 
 #include <Eigen/SparseCore>
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -14,6 +15,9 @@ namespace mesowall::dpd {
 
 /// Triplets of a sparse 3n x 3n matrix (row = 3 i + component).
 using Triplets = std::vector<Eigen::Triplet<double>>;
+
+/// Receives one element's virial: its particles (n of them) and W_e (ForceTerm).
+using ElementVirialSink = std::function<void(const int* particles, int n, const Eigen::Matrix3d&)>;
 
 /// One effect of the wall model: its energy, its force (= minus the gradient of the energy, for
 /// conservative terms) and the per-bond data it precomputed at construction. A term loops over its
@@ -67,15 +71,34 @@ class ForceTerm {
   virtual void add_virial(const Positions& x, const Eigen::VectorXd& weight,
                           Eigen::Matrix3d& virial) const {}
 
+  /// True if for_each_element_virial() is implemented.
+  virtual bool has_element_virials() const { return false; }
+
+  /// Calls sink(particles, n, W_e) once per element of the term: its n particles and its virial
+  /// W_e = sum_{k in e} (x_k - c_e) (x) f_k^e (add_virial() with unit weights is their sum). The
+  /// wall output (io/vtk.h) moves each W_e into the tangent plane of the particles that share it.
+  virtual void for_each_element_virial(const Positions& x, const ElementVirialSink& sink) const {}
+
   /// Adds each particle's share of the virial to virials[i] (size n): the sum over the term's
-  /// elements e that contain particle i of W_e / n_e, W_e = sum_{k in e} (x_k - c_e) (x) f_k^e
-  /// and n_e the element's particle count (the per-atom virial of LAMMPS' compute stress/atom).
-  /// The shares sum to add_virial() with unit weights; they give the local membrane stress of the
-  /// wall output (io/vtk.h). Default: add_virial() with a unit weight on particle i alone, once
-  /// per particle (exact by the definition of the weights, n times the cost of one virial); the
-  /// matrix, fibre and binding terms override it with one pass over their elements.
-  virtual void add_particle_virials(const Positions& x,
-                                    std::vector<Eigen::Matrix3d>& virials) const {
+  /// elements e that contain particle i of W_e / n_e (the per-atom virial of LAMMPS' compute
+  /// stress/atom); the shares sum to add_virial() with unit weights. From the element virials
+  /// where the term has them, else add_particle_virials_from_weights().
+  void add_particle_virials(const Positions& x, std::vector<Eigen::Matrix3d>& virials) const {
+    if (!has_element_virials()) {
+      add_particle_virials_from_weights(x, virials);
+      return;
+    }
+    for_each_element_virial(x, [&](const int* p, int n, const Eigen::Matrix3d& w) {
+      for (int k = 0; k < n; ++k)
+        virials[static_cast<std::size_t>(p[k])] += w / n;
+    });
+  }
+
+  /// The same shares by their definition: add_virial() with a unit weight on particle i alone
+  /// (the element weight is the mean over its particles, so 1/n_e on the elements of i), once per
+  /// particle; n times the cost of one virial.
+  void add_particle_virials_from_weights(const Positions& x,
+                                         std::vector<Eigen::Matrix3d>& virials) const {
     if (!has_virial())
       return;
     Eigen::VectorXd weight = Eigen::VectorXd::Zero(x.cols());

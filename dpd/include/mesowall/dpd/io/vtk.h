@@ -33,16 +33,16 @@ void write_bonds_vtp(const std::string& path, const Scene& scene);
 /// A/A0) and the current direction of lambda_1. Thickness: the scene's h_t (h_t0 A0/A).
 ///
 /// Stress: the per-particle virials V_i of the wall's internal terms (matrix, fibres, binding;
-/// ForceTerm::add_particle_virials; the inter-layer bonds are left out), a fibre particle's
-/// share handed to the vertices of its binding triangle with the barycentric weights; each
-/// vertex's membrane tension N_i = -V_i / A_i with A_i one third of the current area of its
-/// triangles; a triangle's N the mean of its vertices' (each rotated from the vertex's tangent
-/// plane, normal = area-weighted mean of its triangles', into the triangle's; symmetric part),
-/// its Cauchy stress sigma = N / h_t. In a homogeneous state of a regular lattice this is the
-/// Cauchy-Born stress of SPEC §4.3 (tested against the neo-Hookean membrane). On a faceted tube a
-/// chord spring's virial lies at half the ring angle to the tangent plane, so the hoop tension
-/// comes out low by about (pi/N)^2 at N particles per ring (2.5 % at the table-1 N = 20), a
-/// second-order discretization error (the pressurised tube's hoop balance, tested).
+/// ForceTerm::for_each_element_virial, each element's virial split equally over its particles and
+/// rotated from the element's tangent plane into each particle's; the inter-layer bonds are left
+/// out), a fibre particle's share handed to the vertices of its binding triangle with the
+/// barycentric weights; each vertex's membrane tension N_i = -V_i / A_i with A_i one third of the
+/// current area of its triangles; a triangle's N the mean of its vertices' (rotated into the
+/// triangle's plane; symmetric part), its Cauchy stress sigma = N / h_t. In a homogeneous state of
+/// a regular lattice this is the Cauchy-Born stress of SPEC §4.3 (tested against the neo-Hookean
+/// membrane). On the faceted tube the hoop tension is low by a second-order discretization error:
+/// -3.1 % at the table-1 N = 20 particles per ring, -0.8 % at N = 40 (the pressurised tube's hoop
+/// balance, tested).
 struct SurfaceFields {
   Eigen::VectorXd area_stretch;           ///< A / A0
   Eigen::VectorXd thickness;              ///< h_t (mm)

@@ -30,8 +30,8 @@ class FibreMatrixBinding : public ForceTerm {
   bool has_virial() const override { return true; }
   void add_virial(const Positions& x, const Eigen::VectorXd& weight,
                   Eigen::Matrix3d& virial) const override;
-  void add_particle_virials(const Positions& x,
-                            std::vector<Eigen::Matrix3d>& virials) const override;
+  bool has_element_virials() const override { return true; }
+  void for_each_element_virial(const Positions& x, const ElementVirialSink& sink) const override;
 
   /// Largest binding distance |d_j| at x (mm), a slip diagnostic.
   double max_distance(const Positions& x) const;

@@ -48,8 +48,8 @@ class WlcPowSprings : public ForceTerm {
   bool has_virial() const override { return true; }
   void add_virial(const Positions& x, const Eigen::VectorXd& weight,
                   Eigen::Matrix3d& virial) const override;
-  void add_particle_virials(const Positions& x,
-                            std::vector<Eigen::Matrix3d>& virials) const override;
+  bool has_element_virials() const override { return true; }
+  void for_each_element_virial(const Positions& x, const ElementVirialSink& sink) const override;
   std::optional<std::string> check(const Positions& x) const override;
 
   /// Number of springs.
