@@ -54,10 +54,10 @@ def plot_case(case_dir):
     load = next(iter(models.values()))[0][0]
     written = []
     axial_scale = open_tube_scale(models, load)
-    axial_label = "axial force / (π r_in² P)"
+    axial_label = r"axial force (% of $\pi r_\mathrm{in}^2 P$)"
 
     def normalised(data, q):
-        """(x, y) of a curve; an open tube's axial force over pi r_in^2 P (P > 0 only)."""
+        """(x, y) of a curve; an open tube's axial force in % of pi r_in^2 P (P > 0 only)."""
         if q != AXIAL or axial_scale is None:
             return data[load], data[q]
         xs, ys = [], []
@@ -65,7 +65,7 @@ def plot_case(case_dir):
             sc = axial_scale(data, k)
             if sc > 0 and math.isfinite(sc):
                 xs.append(x)
-                ys.append(v / sc)
+                ys.append(100.0 * v / sc)
         return xs, ys
 
     # Paper-style figure.
@@ -121,7 +121,7 @@ def plot_case(case_dir):
             ax.axhline(0.0, color="black", linewidth=0.8)
             ax.set_xlabel(mp.LABELS.get(load, load))
             if q == AXIAL and axial_scale is not None:
-                ax.set_ylabel("Δ axial force (% of π r_in² P)")
+                ax.set_ylabel(r"Δ axial force (% of $\pi r_\mathrm{in}^2 P$)")
             else:
                 norm = "% of range" if q in mp.RANGE_NORMED else "%"
                 ax.set_ylabel(f"Δ {mp.LABELS.get(q, q)} ({norm})")

@@ -305,7 +305,7 @@ def text(s, x, y, size=18, bold=False):
     return t
 
 
-def render(panels, lut, lo, hi, title, bar_title, path, size=(1600, 700), view=None):
+def render(panels, lut, lo, hi, title, bar_title, path, size=(1600, 700), view=None, zoom=0.8):
     """panels: list of (label, polydata); one viewport each, same camera scale."""
     win = vtkRenderWindow()
     win.SetOffScreenRendering(1)
@@ -335,11 +335,13 @@ def render(panels, lut, lo, hi, title, bar_title, path, size=(1600, 700), view=N
         label_r.SetViewport(k / n, 0.84, (k + 1) / n, 0.92)
         label_r.SetBackground(1.0, 1.0, 1.0)
         v = shown_values(data)
-        label_r.AddActor2D(text(f"{label}: median {np.median(v):.4g}", 20, 8,
-                                18 if n <= 2 else 14, True))
+        med = float(np.median(v))
+        med = 0.0 if abs(med) < 1e-9 * max(abs(lo), abs(hi)) else med
+        label_r.AddActor2D(text(f"{label}: median {med:.4g}", 20, 8, 18 if n <= 2 else 15,
+                                True))
         win.AddRenderer(label_r)
     for r in renderers:  # one scale: equal lengths look equal in every panel
-        r.GetActiveCamera().SetParallelScale(scale)
+        r.GetActiveCamera().SetParallelScale(zoom * scale)  # ResetCamera leaves a wide margin
     bar_r = vtkRenderer()
     bar_r.SetViewport(0.0, 0.0, 1.0, 0.18)
     bar_r.SetBackground(1.0, 1.0, 1.0)
@@ -459,11 +461,11 @@ def render_peel(case_dir):
     lo = min(lo, 0.0)
     lut = lookup_table(lo, hi)
     name = os.path.basename(os.path.normpath(case_dir))
-    title = (f"{name}, {os.path.basename(snaps[0])}: the two layers at each snapshot, seen along "
-             "the front (x)")
+    title = (f"{name}, {os.path.basename(snaps[0])}: the two layers at each snapshot (oblique "
+             "view; the arms are pulled apart in z at y = 0)")
     return render(frames, lut, lo, hi, title, "largest in-plane principal stress (kPa)",
-                  os.path.join(case_dir, "peel_surface.png"), (min(400 * len(frames), 3200), 560),
-                  ((1.0, 0.0, 0.0), (0.0, 0.0, 1.0)))
+                  os.path.join(case_dir, "peel_surface.png"), (min(420 * len(frames), 3400), 620),
+                  ((1.0, -0.8, 0.45), (0.0, 0.0, 1.0)), zoom=0.95)
 
 
 def case_dirs(path):

@@ -102,7 +102,9 @@ def table(rows, root, link):
 
 
 def slug(text, used):
-    s = re.sub(r"[^a-z0-9]+", "-", text.lower()).strip("-") or "section"
+    """GitHub's heading anchors (report.md links to them): lower case, punctuation dropped,
+    spaces to hyphens; repeats numbered."""
+    s = re.sub(r"[^\w\- ]", "", text.lower(), flags=re.ASCII).replace(" ", "-") or "section"
     base, k = s, 2
     while s in used:
         s = f"{base}-{k}"
@@ -201,6 +203,27 @@ def convert(md, root, link):
             f"{body}\n</body>\n</html>\n")
 
 
+def unreferenced_figures(md, root):
+    """Markdown for the PNGs in the results folder and its case folders (one level down) that
+    report.md does not show (e.g. a peel case's rendered strip), so the page has every figure."""
+    shown = {os.path.normpath(src) for _, src in re.findall(r"!\[([^\]]*)\]\(([^)]+)\)", md)}
+    groups = []
+    for d in [""] + sorted(e for e in os.listdir(root) if os.path.isdir(os.path.join(root, e))):
+        names = sorted(f for f in os.listdir(os.path.join(root, d)) if f.endswith(".png")
+                       and os.path.normpath(os.path.join(d, f)) not in shown)
+        if names:
+            groups.append((d, names))
+    if not groups:
+        return ""
+    out = ["", "## Other figures", "",
+           "Figures in the results folder that the sections above do not show.", ""]
+    for d, names in groups:
+        out += [f"### {d or 'results folder'}", ""]
+        out += [f"![{os.path.splitext(n)[0]}]({os.path.join(d, n) if d else n})" for n in names]
+        out.append("")
+    return "\n".join(out) + "\n"
+
+
 def main(argv):
     args = [a for a in argv[1:] if not a.startswith("--")]
     link = "--link" in argv[1:]
@@ -214,6 +237,7 @@ def main(argv):
         return 1
     with open(src, encoding="utf-8") as f:
         md = f.read()
+    md += unreferenced_figures(md, root)
     try:
         page = convert(md, root, link)
     except MissingFigure as e:

@@ -1,6 +1,7 @@
 #!/usr/bin/python3
 """Loads an HTML page in headless Chromium (Debian's chromium) and fails if any <img> did not
-decode (naturalWidth 0) or the page shows fewer images than its source holds.
+decode (naturalWidth 0), the page shows fewer images than its source holds, or an in-page link
+(#anchor) has no target.
 
 Usage: /usr/bin/python3 tests/tools/check_html.py PAGE.html [--expect-broken N]
 The page itself is not changed: a copy beside it (same folder, so relative links resolve) gets a
@@ -21,7 +22,12 @@ window.addEventListener('load', function () {
   var broken = imgs.filter(function (i) { return !i.complete || i.naturalWidth === 0; });
   var p = document.createElement('pre');
   p.id = 'mesowall-probe';
-  p.textContent = 'images=' + imgs.length + ' broken=' + broken.length + ' names=' +
+  var links = Array.prototype.slice.call(document.querySelectorAll('a[href^="#"]'));
+  var dead = links.filter(function (a) {
+    return !document.getElementById(decodeURIComponent(a.getAttribute('href').slice(1)));
+  });
+  p.textContent = 'anchors=' + dead.length + ' images=' + imgs.length + ' broken=' +
+    broken.length + ' names=' +
     broken.map(function (i) { return i.alt || i.getAttribute('src').slice(0, 80); }).join('|');
   document.body.appendChild(p);
 });
@@ -70,12 +76,15 @@ def main(argv):
         if os.path.exists(copy):
             os.remove(copy)
         shutil.rmtree(profile, ignore_errors=True)
-    m = re.search(r"images=(\d+) broken=(\d+) names=([^<]*)", r.stdout)
+    m = re.search(r"anchors=(\d+) images=(\d+) broken=(\d+) names=([^<]*)", r.stdout)
     if not m:
         print(f"check_html: {page}: the probe did not run (chromium exit {r.returncode}): "
               f"{r.stderr[-500:]}", file=sys.stderr)
         return 1
-    n_img, n_broken, names = int(m.group(1)), int(m.group(2)), m.group(3)
+    n_dead, n_img, n_broken, names = int(m.group(1)), int(m.group(2)), int(m.group(3)), m.group(4)
+    if n_dead:
+        print(f"check_html: {page}: {n_dead} links to anchors that do not exist", file=sys.stderr)
+        return 1
     print(f"check_html: {page}: {n_img} images, {n_broken} broken"
           + (f" ({names})" if n_broken else ""))
     if n_img != n_source:

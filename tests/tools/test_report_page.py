@@ -23,6 +23,8 @@ REPORT = """# mesowall verification report
 
 Command: `mesowall verify --quick` with 2 threads; models took 60.1 s wall.
 
+Contents: [goals](#goals) · [decomposition](#error-decomposition-spec-43)
+
 - goals met: **1 of 2**
 
 ## Goals
@@ -31,6 +33,8 @@ Command: `mesowall verify --quick` with 2 threads; models took 60.1 s wall.
 |---|---|---|---|
 | tube_x | lambda_z | 0.1 % | pass |
 | sheet_y | lambda_x | 9 % | **FAIL** |
+
+## Error decomposition (SPEC §4.3)
 
 ```
 level  particles  error
