@@ -255,7 +255,9 @@ ModelResult run_fe(const Case& c, const RunOptions& options) {
     p.options = opt;
     run = fe::solve_sheet(p, MPI_COMM_WORLD);
   }
-  if (options.write) // every rank's piece is on disk before rank 0 moves the folder
+  int n_ranks = 1;
+  MPI_Comm_size(MPI_COMM_WORLD, &n_ranks);
+  if (options.write && n_ranks > 1) // every rank's piece is on disk before rank 0 moves them
     MPI_Barrier(MPI_COMM_WORLD);
   r.n_dofs = run.n_dofs;
   r.n_cells = run.n_cells;
