@@ -4,6 +4,7 @@ set -euo pipefail
 # python3-vtk9: the tests load every VTK file with VTK's own readers and the pipeline renders the
 # walls (off-screen under xvfb-run: xvfb, xauth); chromium: a test loads report.html headless.
 pkgs=(build-essential cmake lld libdeal.ii-dev libeigen3-dev libgtest-dev googletest libbenchmark-dev
+      nlohmann-json3-dev
       python3-matplotlib python3-numpy python3-vtk9 xvfb xauth chromium)
 missing=()
 for p in "${pkgs[@]}"; do
