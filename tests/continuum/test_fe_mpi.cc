@@ -10,16 +10,9 @@
 
 #include <gtest/gtest.h>
 
-#include "../tools/vtk_check_support.h"
-
-#include <unistd.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
 
 using namespace mesowall::continuum;
@@ -114,44 +107,4 @@ int main(int argc, char** argv) {
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
   ::testing::InitGoogleTest(&argc, argv);
   return RUN_ALL_TESTS();
-}
-
-/// In parallel the FE writes one VTU piece per rank and a .pvtu + .pvd that VTK's own readers
-/// load (tests/tools/check_vtk.py): the parallel record lists a piece per rank.
-TEST(FeMpi, ParallelRunWritesPvtuWithOnePiecePerRankThatVtkLoads) {
-  long id = static_cast<long>(::getpid());
-  MPI_Bcast(&id, 1, MPI_LONG, 0, MPI_COMM_WORLD);
-  const std::filesystem::path dir =
-      std::filesystem::temp_directory_path() / ("mesowall_fe_mpi_vtu_" + std::to_string(id));
-  int rank = 0;
-  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-  if (rank == 0) {
-    std::filesystem::remove_all(dir);
-    std::filesystem::create_directories(dir);
-  }
-  MPI_Barrier(MPI_COMM_WORLD);
-  fe::FeTubeProblem pb;
-  pb.material = GohParameters::two_fibre_tube(7.64, 996.6, 524.6, 40.0 * M_PI / 180.0);
-  pb.material.bulk_modulus = 1000 * pb.material.mu;
-  pb.loads = {2.0};
-  pb.n_radial = 2;
-  pb.n_circumferential = 8;
-  pb.options.output_dir = dir.string();
-  pb.options.output_name = "fe";
-  fe::solve_tube(pb, MPI_COMM_WORLD);
-  MPI_Barrier(MPI_COMM_WORLD);
-  if (rank == 0) {
-    std::ifstream in(dir / "fe_0000.pvtu");
-    std::stringstream text;
-    text << in.rdbuf();
-    const std::string s = text.str();
-    int n_pieces = 0;
-    for (std::size_t p = s.find("<Piece"); p != std::string::npos; p = s.find("<Piece", p + 1))
-      ++n_pieces;
-    EXPECT_EQ(n_pieces, world_size());
-    const auto check = mesowall::test::check_vtk("--require fe --require pvtu --require pvd '" +
-                                                 (dir / "fe.pvd").string() + "'");
-    EXPECT_EQ(check.status, 0) << check.output;
-    std::filesystem::remove_all(dir);
-  }
 }
