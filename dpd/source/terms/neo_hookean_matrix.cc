@@ -156,6 +156,26 @@ void NeoHookeanMatrix::add_virial(const Positions& x, const Eigen::VectorXd& wei
   }
 }
 
+void NeoHookeanMatrix::for_each_element_virial(const Positions& x,
+                                               const ElementVirialSink& sink) const {
+  for (std::size_t s = 0; s < springs_.size(); ++s) {
+    const Vector3d d = x.col(springs_[s][0]) - x.col(springs_[s][1]);
+    sink(springs_[s].data(), 2, -k_[s] * d * d.transpose());
+  }
+  Vector3d g[3];
+  for (std::size_t t = 0; t < tri_.size(); ++t) {
+    const auto& v = tri_[t];
+    const Vector3d p[3] = {x.col(v[0]), x.col(v[1]), x.col(v[2])};
+    const double a = terms::triangle_area_gradient(p[0], p[1], p[2], g);
+    const double dua = -2.0 * c_[t] / (a * a * a);
+    const Vector3d c = (p[0] + p[1] + p[2]) / 3.0;
+    Eigen::Matrix3d w = Eigen::Matrix3d::Zero();
+    for (int k = 0; k < 3; ++k)
+      w -= dua * (p[k] - c) * g[k].transpose();
+    sink(v.data(), 3, w);
+  }
+}
+
 std::optional<std::string> NeoHookeanMatrix::check(const Positions& x) const {
   for (std::size_t t = 0; t < tri_.size(); ++t) {
     const auto& v = tri_[t];
