@@ -184,6 +184,19 @@ void FibreSprings::add_virial(const Positions& x, const Eigen::VectorXd& weight,
   }
 }
 
+void FibreSprings::for_each_element_virial(const Positions& x,
+                                           const ElementVirialSink& sink) const {
+  double phi, d1, d2;
+  for (std::size_t b = 0; b < bonds_.size(); ++b) {
+    const Vector3d d = x.col(bonds_[b][0]) - x.col(bonds_[b][1]);
+    const double l = d.norm();
+    if (l * inv_l0_[b] <= 1.0)
+      continue;
+    law(l, inv_l0_[b], v0k1_[b], k2_[b], phi, d1, d2);
+    sink(bonds_[b].data(), 2, (-d1 / l) * d * d.transpose());
+  }
+}
+
 std::optional<std::string> FibreSprings::check(const Positions& x) const {
   std::size_t n_bad = 0, first = 0;
   double worst = 0.0;
