@@ -1,6 +1,6 @@
-"""Shared helpers of the mesowall plotting scripts: read the CSV/JSON outputs (SPEC §6), pick the
-quantities to show, save PNG + SVG. Reads only CSV and JSON; needs matplotlib (Debian's
-python3-matplotlib, run with /usr/bin/python3)."""
+"""Shared helpers of the mesowall plotting scripts: read the CSV/JSON outputs
+(conventions §6), pick the quantities to show, save PNG + SVG. Reads only CSV and JSON; needs
+matplotlib (Debian's python3-matplotlib, run with /usr/bin/python3)."""
 
 import csv
 import json

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Paper-style figure and difference plot of one case folder (SPEC §6 outputs).
+"""Paper-style figure and difference plot of one case folder (conventions §6 outputs).
 
 Usage: /usr/bin/python3 compare/plots/plot_case.py RESULTS/<case> [...]
 Writes <case>/figure.{png,svg} (DPD points over the continuum curves: GOH membrane, Cauchy-Born

@@ -1,5 +1,5 @@
 /// @file calibrate.cc
-/// @brief calibrate(): k_a and l_max/l0 of wlc_pow fitted to the GOH membrane (SPEC §4.4).
+/// @brief calibrate(): k_a and l_max/l0 of wlc_pow fitted to the GOH membrane (conventions §4.4).
 
 #include "mesowall/compare/calibrate.h"
 #include "mesowall/compare/cauchy_born.h"

@@ -29,7 +29,7 @@ std::string trim(const std::string& s) {
   return s.substr(b, e - b + 1);
 }
 
-/// Units of each dimension: name -> factor to the SPEC §1 unit.
+/// Units of each dimension: name -> factor to the conventions §1 unit.
 const std::vector<std::pair<std::string, double>>& units_of(Dim d) {
   static const std::vector<std::pair<std::string, double>> none{};
   static const std::vector<std::pair<std::string, double>> length{
@@ -177,7 +177,7 @@ std::string QuantityPattern::explain(const std::string& value) const {
     factor = it->second;
   }
   (void)factor;
-  // Range checks are done in the value as written converted to the SPEC unit.
+  // Range checks are done in the value as written converted to the conventions §1 unit.
   const double y = x * factor;
   const bool below = min_inclusive_ ? y < min_ : y <= min_;
   if (below || y > max_) {
@@ -305,7 +305,8 @@ const std::vector<EntryDef>& entry_table() {
        "quadrature points through the wall (thick-wall reference)"},
       {"continuum", "fe refinement", "0", I(0, 6), "global refinements of the FE mesh"},
       {"continuum", "fe degree", "2", I(1, 4), "FE polynomial degree"},
-      {"continuum", "fe bulk ratio", "1000", Q(Dim::none, 1, inf), "K / mu0 (SPEC §2: >= 1000)"},
+      {"continuum", "fe bulk ratio", "1000", Q(Dim::none, 1, inf),
+       "K / mu0 (conventions §2: >= 1000)"},
       {"continuum", "fe axial cells", "1", I(1, 1000), "coarse FE cells along the axis / y"},
       {"continuum", "fe radial cells", "2", I(1, 1000), "coarse FE cells through the thickness"},
       {"continuum", "fe circumferential cells", "16", I(1, 10000),
@@ -323,7 +324,7 @@ const std::vector<EntryDef>& entry_table() {
       {"loading", "preload steps", "4", I(1, 10000),
        "steps ramping the held stretch or pressure before the protocol (not reported)"},
       {"loading", "closed vessel axial force", "false", std::make_shared<P::Bool>(),
-       "report axial_force_mN = f_open - pi r_in^2 P (SPEC §5)"},
+       "report axial_force_mN = f_open - pi r_in^2 P (conventions §5)"},
 
       {"comparison", "reference", "membrane", S("dpd|membrane|thickwall|fe|cauchy_born"),
        "model the others are compared against"},
@@ -752,7 +753,7 @@ Case parse_case_file(const std::string& path) {
 
 std::string case_template() {
   std::ostringstream o;
-  o << "# mesowall case file: every entry at its default (units: mm, kPa, mN; SPEC §1)\n";
+  o << "# mesowall case file: every entry at its default (units: mm, kPa, mN; conventions §1)\n";
   std::vector<std::string> open;
   for (const auto& e : entry_table()) {
     std::vector<std::string> parts;

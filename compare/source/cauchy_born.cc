@@ -1,6 +1,6 @@
 /// @file cauchy_born.cc
 /// @brief Cauchy-Born membrane of the DPD lattice: affine patch + windowed
-/// virial (SPEC §4.3).
+/// virial (conventions §4.3).
 
 #include "mesowall/compare/cauchy_born.h"
 #include "mesowall/dpd/mesh/sheet.h"
@@ -44,8 +44,8 @@ struct Periods {
 
 } // namespace
 
-/// The internal terms of a wall (the same constructors and defaults as dpd::build_scene: SPEC
-/// §3, k_a < 0 means k_a = mu0, k_mf < 0 means 1e4 mu0 H).
+/// The internal terms of a wall (the same constructors and defaults as dpd::build_scene:
+/// conventions §3, k_a < 0 means k_a = mu0, k_mf < 0 means 1e4 mu0 H).
 struct Lattice {
   dpd::WallMesh mesh;
   dpd::Particles particles;

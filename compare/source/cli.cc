@@ -172,8 +172,8 @@ std::vector<Case> all_cases(const std::string& dir) {
 }
 
 /// One case per family for the studies of the full verify (tube two-fibre, sheet, four-fibre):
-/// the first by name with the neo_hookean matrix (verifiable to discretization error, SPEC §3)
-/// and a pressure or edge-force load path; else the family's first case.
+/// the first by name with the neo_hookean matrix (verifiable to discretization error, conventions
+/// §3) and a pressure or edge-force load path; else the family's first case.
 std::vector<std::size_t> representative_cases(const std::vector<Case>& cases) {
   std::map<std::string, std::size_t> best;
   std::vector<std::string> order;
@@ -282,7 +282,7 @@ int cmd_verify(const Args& a, std::ostream& out, std::ostream& err) {
         out << "wrote " << f << std::endl;
     }
   }
-  // Peel tests (cases/peel_*.prm, the peel engineer's run_peel_case and report section).
+  // Peel tests (cases/peel_*.prm: run_peel_case and the peel report section).
   std::string peel_section;
   if (n_peel > 0 && a.models.empty()) {
     int n_peel_failed = 0;

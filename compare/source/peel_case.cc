@@ -436,7 +436,7 @@ PeelCase parse_peel_case_file(const std::string& path) {
 std::string peel_case_template() {
   std::ostringstream o;
   o << "# peel case (delamination, paper figures 6-8, table 4); units as "
-       "written or SPEC §1\n";
+       "written or conventions §1\n";
   std::string section;
   for (const auto& e : entries()) {
     if (e.section != section) {

@@ -145,7 +145,7 @@ double error_goal(const Case& c, const std::string& model, const std::string& re
   if (model != "dpd" || (reference != "membrane" && reference != "cauchy_born"))
     return 0.0;
   // wlc_pow is judged against its own Cauchy-Born membrane; its distance from the GOH membrane is
-  // the model-form error, reported but not a goal (issue 4).
+  // the model-form error, reported but not a goal (conventions §7).
   if (reference == "membrane" && c.dpd.matrix_model == dpd::MatrixConfig::Model::wlc_pow)
     return 0.0;
   if (!c.is_tube())
@@ -420,7 +420,7 @@ void write_report(const std::string& dir, const ReportData& data) {
         ++n_goals;
         n_pass += e.pass();
       }
-  s << "Goals of issue 4 met: **" << n_pass << " of " << n_goals
+  s << "Accuracy goals met: **" << n_pass << " of " << n_goals
     << "** (table \"Errors along the load path\").\n\n";
   s << "Contents: [times](#cases-and-times) · [errors](#errors-along-the-load-path) · "
        "[decomposition](#error-decomposition-spec-43) · [convergence](#convergence) · "
@@ -475,10 +475,10 @@ void write_report(const std::string& dir, const ReportData& data) {
         << " |\n";
 
   // Decomposition.
-  s << "\n## Error decomposition (SPEC §4.3)\n\n"
+  s << "\n## Error decomposition (conventions §4.3)\n\n"
        "discretization = DPD vs its Cauchy-Born membrane; model form = Cauchy-Born vs GOH "
        "membrane (zero for neo_hookean); total = DPD vs GOH membrane. \"calibrated\": k_a and "
-       "l_max/l0 fitted (SPEC §4.4, `compare::calibrate`) so that the Cauchy-Born membrane "
+       "l_max/l0 fitted (conventions §4.4, `compare::calibrate`) so that the Cauchy-Born membrane "
        "follows the GOH membrane.\n\n"
        "| case | parameters | quantity | discretization | model form | total |\n"
        "|---|---|---|---|---|---|\n";
@@ -493,7 +493,7 @@ void write_report(const std::string& dir, const ReportData& data) {
   for (const auto& c : data.cases)
     any_cal = any_cal || c.calibration.has_value();
   if (any_cal) {
-    s << "\n## Calibration of wlc_pow (SPEC §4.4)\n\n| case | k_a (kPa) | l_max/l0 | max "
+    s << "\n## Calibration of wlc_pow (conventions §4.4)\n\n| case | k_a (kPa) | l_max/l0 | max "
          "error CB vs GOH | rms |\n|---|---|---|---|---|\n";
     for (const auto& c : data.cases) {
       if (!c.calibration)

@@ -45,7 +45,7 @@ fs::path dpd_vtk_staging(const std::string& out_dir, const std::string& name) {
   return fs::path(out_dir) / ("." + name + ".vtk-" + std::to_string(::getpid()));
 }
 
-/// Loads in the SPEC unit (kPa or mN) of the reported steps.
+/// Loads in the conventions §1 unit (kPa or mN) of the reported steps.
 std::vector<double> case_loads(const Case& c) {
   return c.loads();
 }
@@ -255,7 +255,7 @@ Table to_output_contract(const Case& c, Model m, Table raw) {
   }
   if (!c.is_tube())
     return raw;
-  // Axial force: closed-vessel f (SPEC §5) or the wall resultant (open-tube end-ring force).
+  // Axial force: closed-vessel f (conventions §5) or the wall resultant (open-tube end-ring force).
   const int af = raw.find("axial_force_mN");
   if (af < 0)
     return raw;

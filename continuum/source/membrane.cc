@@ -1,5 +1,5 @@
 /// @file membrane.cc
-/// @brief Thin-wall references (SPEC §4.1): GOH membrane law and the tube / sheet solvers.
+/// @brief Thin-wall references (conventions §4.1): GOH membrane law and the tube / sheet solvers.
 
 #include "mesowall/continuum/membrane.h"
 

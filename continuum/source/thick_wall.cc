@@ -1,5 +1,5 @@
 /// @file thick_wall.cc
-/// @brief Exact axisymmetric incompressible thick-wall tube (SPEC §4.2).
+/// @brief Exact axisymmetric incompressible thick-wall tube (conventions §4.2).
 
 #include "mesowall/continuum/thick_wall.h"
 

@@ -335,7 +335,7 @@ DpdRun run_quasi_static(Scene& scene, const RunOptions& options) {
     sregions = std::make_unique<SheetRegions>(sheet_regions(scene.mesh));
   const std::vector<int>* zmax = tube ? &scene.mesh.topology.groups.at("z_max") : nullptr;
 
-  // Prescribed stretch and axial force refer to the middle third of the tube (SPEC §3
+  // Prescribed stretch and axial force refer to the middle third of the tube (conventions §3
   // "Measurement"): the end rings carry end effects (the lattice rows there have half cells), so
   // the end-to-end stretch / end-ring force is corrected until the middle-third lambda_z / the
   // wall force through the middle section equals the requested value.

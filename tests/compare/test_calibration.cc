@@ -1,7 +1,7 @@
 /// @file test_calibration.cc
-/// @brief Calibration of wlc_pow (SPEC §4.4): the bounded Nelder-Mead minimiser on functions with
-/// known minima, recovery of known (k_a, l_max/l0) from a target made by a Cauchy-Born law with
-/// those parameters, the fit to the GOH membrane (reported, and its case file), and the error
+/// @brief Calibration of wlc_pow (conventions §4.4): the bounded Nelder-Mead minimiser on functions
+/// with known minima, recovery of known (k_a, l_max/l0) from a target made by a Cauchy-Born law
+/// with those parameters, the fit to the GOH membrane (reported, and its case file), and the error
 /// budget (discretization, model form, total).
 
 #include "mesowall/compare/calibrate.h"

@@ -1,7 +1,7 @@
 /// @file test_cauchy_born_membrane.cc
-/// @brief The Cauchy-Born membrane of the DPD lattice (SPEC §4.3): for the neo_hookean matrix it
-/// is the GOH membrane (κ = 0) to rounding, its window makes it independent of the patch size,
-/// the lattice is stress-free, and wlc_pow has the small-strain moduli of SPEC §3.
+/// @brief The Cauchy-Born membrane of the DPD lattice (conventions §4.3): for the neo_hookean
+/// matrix it is the GOH membrane (κ = 0) to rounding, its window makes it independent of the patch
+/// size, the lattice is stress-free, and wlc_pow has the small-strain moduli of conventions §3.
 
 #include "mesowall/compare/cauchy_born.h"
 
@@ -144,7 +144,7 @@ TEST(CauchyBornMembrane, IndependentOfPatchSize) {
 }
 
 TEST(CauchyBornMembrane, WlcPowSmallStrainModuli) {
-  // SPEC §3: small-strain shear modulus mu0 h0, area modulus (2 mu0 + k_a) h0. Matrix only.
+  // conventions §3: small-strain shear modulus mu0 h0, area modulus (2 mu0 + k_a) h0. Matrix only.
   Case c = sheet_case(30.0, dpd::MatrixConfig::Model::wlc_pow);
   c.material.layout = dpd::FibreConfig::Layout::none;
   for (double k_a : {0.0, 7.64, 30.0}) {

@@ -1,8 +1,8 @@
-/// The mesowall program end to end (run_cli, no process): `run` on a cheap tube writes the SPEC §6
-/// outputs (CSV headers, summary.json with per-model times / counts / iterations and per-pair max
-/// differences that agree with the CSVs); a malformed case stops before any computation with
-/// file:line:entry and writes nothing; the concurrent run_cases() gives the same numbers as the
-/// sequential run_case() and reuses runs whose inputs are equal.
+/// The mesowall program end to end (run_cli, no process): `run` on a cheap tube writes the
+/// conventions §6 outputs (CSV headers, summary.json with per-model times / counts / iterations and
+/// per-pair max differences that agree with the CSVs); a malformed case stops before any
+/// computation with file:line:entry and writes nothing; the concurrent run_cases() gives the same
+/// numbers as the sequential run_case() and reuses runs whose inputs are equal.
 
 #include "mesowall/compare/case_parser.h"
 #include "mesowall/compare/cli.h"
@@ -116,7 +116,7 @@ TEST(Cli, RunWritesContractCsvsAndSummary) {
     EXPECT_NE(out.str().find(" " + m + " "), std::string::npos) << m;
 
   const fs::path cd = out_dir / "cli_tube";
-  // SPEC §6: one CSV per model, first column the load with its unit.
+  // conventions §6: one CSV per model, first column the load with its unit.
   for (const std::string m : {"dpd", "membrane", "thickwall", "cauchy_born"}) {
     const auto h = csv_header(cd / (m + ".csv"));
     ASSERT_FALSE(h.empty()) << m;

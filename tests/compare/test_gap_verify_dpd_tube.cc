@@ -1,7 +1,7 @@
 /// @file test_gap_verify_dpd_tube.cc
-/// @brief The issue-4 goal for the table-1 tube at alpha = 30 deg that the DPD model does not
+/// @brief The goal (conventions §7) of the table-1 tube at alpha = 30 deg that the DPD does not
 /// meet yet at the paper's resolution: lambda_z <= 2.5 % (ctest label "gap": asserted at the
-/// issue's tolerance, outside the default run so that CI stays green; `ctest -L gap` shows it).
+/// goal's tolerance, outside the default run so that CI stays green; `ctest -L gap` shows it).
 /// The lambda_theta goal (<= 1 %) is met and asserted in the default run (test_verify_dpd.cc).
 ///
 /// Measured (docs/dpd-quasi-static.md, "alpha = 30 deg tube: causes"): neo_hookean vs GOH

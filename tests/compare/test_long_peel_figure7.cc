@@ -1,4 +1,4 @@
-// Paper figure 7 (issue 5): "the peeling force for 30 deg orientation [is] higher than that for
+// Paper figure 7: "the peeling force for 30 deg orientation [is] higher than that for
 // the 60 deg orientation", measured on the ensemble means of the two shipped figure-7 cases,
 // cases/peel_a30.prm and cases/peel_a60.prm, run in their full form (table 4, the paper's
 // resolution and 10 x 10 mm patch, 5 seeds each, every seed to full release, the grips at the

@@ -1,5 +1,5 @@
 /// @file test_verify_dpd.cc
-/// @brief Automatic verification of the DPD quasi-static runs on the paper's cases (issue 4):
+/// @brief Verification of the DPD quasi-static runs on the paper's cases (conventions §7):
 /// DPD against the GOH membrane (neo_hookean matrix, whose Cauchy-Born membrane is the GOH one)
 /// and against the Cauchy-Born membrane of its own lattice (wlc_pow), at the paper's resolutions.
 /// The references are independent computations (the continuum membrane equations with the GOH
@@ -46,7 +46,7 @@ TEST(VerifyDpdSheet, EachAlphaBothMatrices) {
 // out of corrections (the middle-section force is known only to the Newton residual, ~2e-8 mN;
 // the relative tolerance alone asked for 6e-9 mN at F = 0; 100 mmHg failed the same way). The
 // whole 0-18 mN paths of all four pressures (100 mmHg included, ~4x the CPU time of this check)
-// are checked in test_long_verify_dpd.cc. Goals (issue 4): outer diameter <= 2 %,
+// are checked in test_long_verify_dpd.cc. Goals (conventions §7): outer diameter <= 2 %,
 // axial force within 5 % of its range; lambda_z (the f-l curve itself) <= 2 %.
 TEST(VerifyDpdCarotid, ForceLengthAt60mmHgFirstStepAgainstGohMembrane) {
   for (const char* name : {"carotid_fl_p060"}) {

@@ -4,10 +4,10 @@
 /// the end planes (cases/tube_a40_*.prm, tube_a50_*.prm; docs/dpd-engine.md "Matrix curvature
 /// difference", docs/meshes.md "Fibre end rows"): the DPD run reaches 20 kPa at every load step,
 /// lambda_theta within 1 % and lambda_z within 2.5 % of the GOH membrane (neo_hookean) or of its
-/// Cauchy-Born membrane (wlc_pow), both angles: the issue-4 goals at the paper's resolution. And the stabiliser is bias-free:
-/// on the alpha = 30 deg tube, which is stable without it, adding it with the same stiffness
-/// changes neither stretch by more than 0.1 % (the hinge bending term of 5 mN*mm moved lambda_z
-/// by -27 %). 4x the particles: test_long_verify_dpd.cc. About 2 s CPU per case.
+/// Cauchy-Born membrane (wlc_pow), both angles: conventions §7 at the paper's resolution. And the
+/// stabiliser is bias-free: on the alpha = 30 deg tube, which is stable without it, adding it with
+/// the same stiffness changes neither stretch by more than 0.1 % (the hinge bending term of
+/// 5 mN*mm moved lambda_z by -27 %). 4x the particles: test_long_verify_dpd.cc. 2 s CPU per case.
 
 #include "verify_support.h"
 

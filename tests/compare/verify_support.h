@@ -79,7 +79,7 @@ struct Errors {
   double lambda_theta = 0.0, lambda_z = 0.0;
 };
 
-/// The continuum limit a DPD run is verified against (issue 4): the GOH membrane for the
+/// The continuum limit a DPD run is verified against (conventions §7): the GOH membrane for the
 /// neo_hookean matrix, the lattice's own Cauchy-Born membrane for wlc_pow.
 inline Model dpd_reference(const Case& c) {
   return c.dpd.matrix_model == dpd::MatrixConfig::Model::neo_hookean ? Model::membrane

@@ -1,5 +1,5 @@
 /// @file test_fe_tube.cc
-/// @brief FE tube against the exact incompressible thick-wall solution (SPEC §4.2): observed
+/// @brief FE tube against the exact incompressible thick-wall solution (conventions §4.2): observed
 /// h-convergence order of the inner radius for a two-fibre and a four-fibre tube, and the hard
 /// two-fibre case (α = 30°, k2 = 524.6, open ends, 0 ... 20 kPa).
 ///
@@ -133,10 +133,10 @@ TEST(FeTube, FourFibreStretchedTubeConvergesToThickWallUnderRefinement) {
   expect_third_order_convergence(s);
 }
 
-/// The hard case (issue 3): two-fibre α = 30°, k2 = 524.6, open ends, 0 ... 20 kPa in the
+/// The hard case: two-fibre α = 30°, k2 = 524.6, open ends, 0 ... 20 kPa in the
 /// case's 10 load steps, with the case's FE settings (Q2, 2 × 16 cells, K = 1e5 μ as in
 /// cases/tube_a30_*.prm): every step converges, λθ reaches ≈ 1.9 and follows the thick wall.
-/// Issue 4's goal for the FE against the thick wall at the quick run's level: r_in, λθ and λz
+/// The goal (conventions §7) of the FE vs the thick wall at the quick run's level: r_in, λθ, λz
 /// within 0.5 % (at the former K = 1000 μ λz was 1.02 % off: compressibility, not the mesh;
 /// measured at K = 1e5 μ: ≤ 0.02 %).
 TEST(FeTube, HardCaseTwoFibreAlpha30OpenTubeTo20kPaConverges) {

@@ -2,7 +2,7 @@
 /// @brief Refinement table of the FE two-fibre tube (paper fig. 3, α = 30°, open ends,
 /// 0 ... 20 kPa in 10 load steps, the `tube_a30_*` case): per refinement level the DoFs, Newton
 /// iterations, wall time per load step and the inner-radius error against the exact thick wall
-/// (SPEC §4.2), for the case's bulk modulus K = 1000 μ and for K = 1e6 μ. Label `long`.
+/// (conventions §4.2), for the case's bulk modulus K = 1000 μ and for K = 1e6 μ. Label `long`.
 /// Asserts only physics (the errors decrease under refinement, K = 1000 μ stays below 0.5 %); the
 /// timings are printed. Slow: level 2 (19737 DoFs) takes minutes.
 

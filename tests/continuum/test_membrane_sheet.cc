@@ -1,6 +1,6 @@
 /// @file test_membrane_sheet.cc
-/// @brief Membrane sheet with equal edge forces (SPEC §4.1): equi-biaxial neo-Hooke closed form,
-/// symmetry at α = 45°, balance residuals, the figure-4 sheets.
+/// @brief Membrane sheet with equal edge forces (conventions §4.1): equi-biaxial neo-Hooke closed
+/// form, symmetry at α = 45°, balance residuals, the figure-4 sheets.
 
 #include "mesowall/continuum/membrane.h"
 

@@ -1,6 +1,6 @@
 /// @file test_membrane_tube.cc
-/// @brief Membrane tube (SPEC §4.1): neo-Hooke closed forms, equilibrium residuals, the three
-/// modes, a user-defined MembraneLaw, the hard k2 = 524.6 case and the 21-step sweep time.
+/// @brief Membrane tube (conventions §4.1): neo-Hooke closed forms, equilibrium residuals, the
+/// three modes, a user-defined MembraneLaw, the hard k2 = 524.6 case and the 21-step sweep time.
 
 #include "mesowall/continuum/membrane.h"
 

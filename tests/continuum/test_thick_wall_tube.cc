@@ -1,5 +1,5 @@
 /// @file test_thick_wall_tube.cc
-/// @brief ThickWallTube (SPEC §4.2): quadrature, closed-form neo-Hooke limit, independent
+/// @brief ThickWallTube (conventions §4.2): quadrature, closed-form neo-Hooke limit, independent
 /// integration in the current radius, the three tube modes, the hard k2 = 524.6 case.
 
 #include "mesowall/continuum/thick_wall.h"
@@ -20,8 +20,8 @@ GohMaterial two_fibre(double alpha_deg) {
   return GohMaterial(GohParameters::two_fibre_tube(7.64, 996.6, 524.6, alpha_deg * pi / 180.0));
 }
 
-/// P and closed-vessel f by composite Simpson in the current radius r (SPEC §4.2 as written),
-/// with the kinematics coded again: ρ² = R_in² + λz (r² − r_in²).
+/// P and closed-vessel f by composite Simpson in the current radius r (conventions §4.2 as
+/// written), with the kinematics coded again: ρ² = R_in² + λz (r² − r_in²).
 void simpson_reference(const GohMaterial& m, double r_in, double lz, double& P, double& f) {
   const double Rin = R - 0.5 * H, Rout = R + 0.5 * H;
   const double r_out = std::sqrt(r_in * r_in + (Rout * Rout - Rin * Rin) / lz);

@@ -1,6 +1,6 @@
 #pragma once
 /// @file scene_test_support.h
-/// @brief Test-only configurations of the paper's scenes (SPEC §5): the table-1 tube and the
+/// @brief Test-only configurations of the paper's scenes (conventions §5): the table-1 tube and the
 /// table-2 sheet lattice, so that the tests share one definition of their parameters instead of
 /// repeating them. Only inputs (geometry, material, solver tolerance); each test adds its load path
 /// and what it varies. Plus edge counts of a generated surface for the mesh topology tests.
@@ -17,7 +17,7 @@
 
 namespace mesowall::dpd::test {
 
-/// Table-1 material (paper fig. 3, SPEC §5): matrix shear modulus (kPa), fibre k1 (kPa), k2.
+/// Table-1 material (paper fig. 3, conventions §5): matrix shear modulus (kPa), fibre k1 (kPa), k2.
 constexpr double table1_mu0 = 7.64, table1_k1 = 996.6, table1_k2 = 524.6;
 
 /// Geometry of the table-1 tube: R = 4.745 mm, H = 0.43 mm, matrix l0 = 1.485 mm, length

@@ -1,4 +1,4 @@
-// Issue 2: two runs with the same seed are bitwise identical, different seeds differ, and the
+// Reproducible dynamics: runs with the same seed are bitwise identical, other seeds differ, and the
 // result does not depend on the number of threads (dynamics with DPD random forces on).
 #include "test_peel_support.h"
 

@@ -1,4 +1,4 @@
-/// Hard cases of the DPD engine (issue 2): they must stay stable or stop with a clear message.
+/// Hard cases of the DPD engine: they must stay stable or stop with a clear message.
 /// - k_mf = 1e4 mu0 h0 (the default binding): the automatic time/relaxation step follows the
 ///   stiffest active term, the explicit integrator is stable with it and conserves energy, a fixed
 ///   step above the stable limit is refused with the term's name;

@@ -1,6 +1,7 @@
 /// Hoop balance of a pressurized two-fibre tube (table 1) at equilibrium, measured from the
 /// particle forces: the tension that one half of the wall transmits to the other across an axial
-/// cut of the middle third, per current length, must equal P r_in (SPEC §3 "Loads") within 1 %.
+/// cut of the middle third, per current length, must equal P r_in (conventions §3 "Loads") within 1
+/// %.
 ///
 /// Method (independent of the solver's observables): every internal term is a sum of elements
 /// (neo-Hookean: per triangle, its cotangent springs and its area term; WLC-POW: per spring; area

@@ -53,7 +53,7 @@ TEST(MeshLattice, FlatDiamondsHaveExactSidesAnglesAndCellAreas) {
   const FibreLattice lat = make_fibre_lattice(p);
   ASSERT_EQ(lat.families.size(), 4u);
   // Cell area per bond: each interior vertex owns one diamond of area l0^2 sin 2α; summing
-  // d_f0 * bond length over a family counts one diamond per bond (eq. A10, SPEC).
+  // d_f0 * bond length over a family counts one diamond per bond (eq. A10, conventions §3).
   const double cell = p.side * p.side * std::sin(2 * p.alpha);
   for (const auto& fam : lat.families) {
     ASSERT_EQ(fam.bonds.size(), fam.d_f0.size());

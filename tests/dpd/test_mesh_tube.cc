@@ -1,4 +1,4 @@
-// Tube meshes (SPEC §3 "Meshes", paper tables 1 and 3): counts, whole diamonds, α = 30°
+// Tube meshes (conventions §3 "Meshes", paper tables 1 and 3): counts, whole diamonds, α = 30°
 // coincidence, bindings, orientation, groups, refinement, topology.
 #include <mesowall/dpd/mesh/tube.h>
 

@@ -1,5 +1,5 @@
 // Peel test: energy audit over whole runs, broken-bond energies, peel force against the energy
-// balance of a T-peel (SPEC §3 "Delamination", paper §2.4.2).
+// balance of a T-peel (conventions §3 "Delamination", paper §2.4.2).
 #include "test_peel_support.h"
 
 #include <gtest/gtest.h>

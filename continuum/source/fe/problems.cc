@@ -1,6 +1,7 @@
 /// @file problems.cc
 /// @brief Tube, sheet and Gmsh-mesh drivers of the FE solver: geometry, boundary conditions,
-/// load stepping with automatic step cutting, measurements (SPEC §3 "Measurement", §6 columns).
+/// load stepping with automatic step cutting, measurements (conventions §3 "Measurement", §6
+/// columns).
 
 #include "mesowall/continuum/fe/fe_problem.h"
 #include "solid.h"

@@ -1,5 +1,5 @@
 /// @file goh_material.cc
-/// @brief GOH/HGO strain energy, stress and tangent (SPEC §2).
+/// @brief GOH/HGO strain energy, stress and tangent (conventions §2).
 
 #include "mesowall/continuum/material/goh_material.h"
 

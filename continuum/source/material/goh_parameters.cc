@@ -1,5 +1,6 @@
 /// @file goh_parameters.cc
-/// @brief Factories of the two- and four-fibre GOH parameter sets (SPEC §2, paper tables 1-3).
+/// @brief Factories of the two- and four-fibre GOH parameter sets (conventions §2, paper tables
+/// 1-3).
 
 #include "mesowall/continuum/material/goh_parameters.h"
 

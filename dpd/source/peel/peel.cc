@@ -219,7 +219,7 @@ PeelScene build_peel_scene(const PeelConfig& c, std::uint64_t seed) {
   p.layer = m.layer;
 
   // terms: each layer's matrix, fibres, binding (one term each over both layers), layer bonds.
-  // The matrix is the case's model (SPEC §3): the exact neo-Hookean network, or the paper's
+  // The matrix is the case's model (conventions §3): the exact neo-Hookean network, or the paper's
   // WLC+POW springs (eqs. 2.7-2.9) with the area constraint of eq. 2.10 (k_a < 0: k_a = mu0;
   // k_a = 0: no area term), whose coefficients follow the current thickness (eqs. 2.4-2.5).
   ps.scene.triangle_thickness = m.triangle_h0;
@@ -418,9 +418,9 @@ PeelRun run_peel_seed(const PeelConfig& c, std::uint64_t seed, const PeelRunOpti
   vo.safety = c.time_step_safety;
   vo.drag = drag;
   vo.drive_drag = grip_drag;
-  // wlc_pow: kBT/p, k_p and h_t follow the current thickness (SPEC §3: updated each step, frozen
-  // within a force evaluation; the audit books the jumps as coefficient work). The neo-Hookean
-  // network has no state-dependent coefficient.
+  // wlc_pow: kBT/p, k_p and h_t follow the current thickness (conventions §3: updated each step,
+  // frozen within a force evaluation; the audit books the jumps as coefficient work). The
+  // neo-Hookean network has no state-dependent coefficient.
   if (c.matrix.model == MatrixConfig::Model::wlc_pow)
     vo.update_state_every = std::max(1, c.update_state_every);
   VelocityVerlet vv(ps.scene, &pairs, drives, vo);

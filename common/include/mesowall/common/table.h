@@ -1,7 +1,7 @@
 #pragma once
 /// @file table.h
 /// @brief A named-column table of doubles: what every model returns along its load path and what
-/// is written as CSV (SPEC §6: first column the load with its unit in the header).
+/// is written as CSV (conventions §6: first column the load with its unit in the header).
 
 #include <cstdio>
 #include <fstream>

@@ -1,8 +1,8 @@
 #pragma once
 /// @file calibrate.h
-/// @brief Calibration of the wlc_pow matrix (SPEC §4.4): k_a and l_max/l0 fitted by least squares
-/// so that the Cauchy-Born membrane of the DPD lattice follows the GOH membrane along a case's load
-/// path (no particle run), plus the bounded Nelder-Mead minimiser it uses.
+/// @brief Calibration of the wlc_pow matrix (conventions §4.4): k_a and l_max/l0 fitted by least
+/// squares so that the Cauchy-Born membrane of the DPD lattice follows the GOH membrane along a
+/// case's load path (no particle run), plus the bounded Nelder-Mead minimiser it uses.
 
 #include "mesowall/common/table.h"
 #include "mesowall/compare/case.h"
@@ -81,7 +81,7 @@ CalibrationResult calibrate(const Case& c, const CalibrationOptions& options = {
 CalibrationResult calibrate_to(const Case& c, const Table& target,
                                const CalibrationOptions& options = {});
 
-/// The three numbers of issue 4 for one compared quantity of a case and one parameter set.
+/// The three errors of conventions §7 for one compared quantity of a case and one parameter set.
 /// Every error is a max over the load path of |a − b| / |b| (forces: / range of b), with the
 /// tables interpolated onto a's loads (metrics.h), as in the report's error tables.
 struct ErrorBudgetRow {

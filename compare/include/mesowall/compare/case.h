@@ -1,8 +1,8 @@
 #pragma once
 /// @file case.h
 /// @brief compare::Case: everything one verification case needs (read from a cases/*.prm file by
-/// case_parser.h), and its mappings to the DPD scene and the continuum inputs. Units of SPEC §1:
-/// mm, kPa, mN; angles in degrees in the Case, radians only inside the continuum parameters.
+/// case_parser.h), and its mappings to the DPD scene and the continuum inputs. Units of conventions
+/// §1: mm, kPa, mN; angles in degrees in the Case, radians only inside the continuum parameters.
 
 #include "mesowall/continuum/material/goh_parameters.h"
 #include "mesowall/dpd/scene_config.h"
@@ -20,7 +20,7 @@ std::string to_string(Model m);
 /// Inverse of to_string(Model); throws std::invalid_argument for an unknown name.
 Model model_from_string(const std::string& name);
 
-/// 1 mmHg in kPa (SPEC §1).
+/// 1 mmHg in kPa (conventions §1).
 constexpr double mmHg_in_kPa = 0.133322;
 
 /// What is ramped along the load path (the first column of every output table).
@@ -58,7 +58,7 @@ struct CaseDpd {
   /// tube: fibre end rows on the end planes (default) or at their lattice positions
   dpd::FibreConfig::EndRows fibre_end_rows = dpd::FibreConfig::EndRows::on_end_planes;
   int refinement = 0;        ///< each level halves l0
-  double k_a = -1.0;         ///< kPa; negative: default k_a = mu0 (SPEC §3)
+  double k_a = -1.0;         ///< kPa; negative: default k_a = mu0 (conventions §3)
   double l_max_ratio = 5.0;  ///< l_max / l0 (wlc_pow)
   double pow_exponent = 2.0; ///< m of eq. 2.8 (wlc_pow)
   double k_mf = -1.0;        ///< mN/mm; negative: default 1e4 mu0 H
@@ -75,7 +75,7 @@ struct CaseContinuum {
   int thick_wall_points = 64;          ///< quadrature points through the wall (thick wall)
   int fe_refinement = 0;               ///< global refinements of the FE mesh
   int fe_degree = 2;                   ///< FE polynomial degree
-  double fe_bulk_ratio = 1000.0;       ///< K / mu of the volumetric penalty (SPEC §2: >= 1000)
+  double fe_bulk_ratio = 1000.0;       ///< K / mu, volumetric penalty (conventions §2: >= 1000)
   int fe_n_axial_cells = 1;            ///< FE cells along the tube axis / sheet side
   int fe_n_radial_cells = 2;           ///< FE cells through the thickness
   int fe_n_circumferential_cells = 16; ///< FE cells around the (quarter or full) tube
@@ -90,7 +90,7 @@ struct CaseLoading {
   double fixed_pressure_kPa = 0.0; ///< axial_force protocol: pressure held during the ramp
   double axial_stretch = 0.0;      ///< > 0: prescribed λz during the pressure ramp; 0: open ends
   int n_preload_steps = 4;         ///< steps ramping λz or the fixed pressure (not reported)
-  bool closed_vessel_axial_force = false; ///< report f = f_open − π r_in² P (SPEC §5)
+  bool closed_vessel_axial_force = false; ///< report f = f_open − π r_in² P (conventions §5)
 };
 
 /// Acceptance tolerances of the comparison (subsection "comparison").

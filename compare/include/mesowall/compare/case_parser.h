@@ -3,8 +3,8 @@
 /// @brief Reads a case file (deal.II .prm, dealii::ParameterHandler) into a compare::Case.
 ///
 /// Every entry is declared with a pattern; quantities carry an optional unit ("0.43 mm",
-/// "150 mmHg", "18 mN"; without a unit the SPEC §1 unit is assumed). The file is checked as a
-/// whole BEFORE anything is computed or written; the first problem throws a CaseError whose
+/// "150 mmHg", "18 mN"; without a unit the conventions §1 unit is assumed). The file is checked as
+/// a whole BEFORE anything is computed or written; the first problem throws a CaseError whose
 /// message is "<file>:<line>: entry '<name>': <what is wrong> (value '<v>')".
 
 #include "mesowall/compare/case.h"
@@ -30,7 +30,7 @@ class CaseError : public std::runtime_error {
   std::string value;
 };
 
-/// A physical quantity with an optional unit, converted to the SPEC §1 unit of its dimension.
+/// A physical quantity with an optional unit, converted to the conventions §1 unit of its kind.
 class QuantityPattern : public dealii::Patterns::PatternBase {
  public:
   enum class Dimension {
@@ -52,8 +52,8 @@ class QuantityPattern : public dealii::Patterns::PatternBase {
   std::unique_ptr<dealii::Patterns::PatternBase> clone() const override;
   /// Empty if the value is acceptable, else what is wrong with it (for the error message).
   std::string explain(const std::string& value) const;
-  /// The value in the SPEC §1 unit (mm, kPa, mN, mN/mm, deg); optionally the unit as written.
-  /// Throws std::invalid_argument if explain() is not empty.
+  /// The value in the conventions §1 unit (mm, kPa, mN, mN/mm, deg); optionally the unit as
+  /// written. Throws std::invalid_argument if explain() is not empty.
   double convert(const std::string& value, std::string* unit = nullptr) const;
   const std::string& keyword() const { return keyword_; }
 
@@ -64,7 +64,7 @@ class QuantityPattern : public dealii::Patterns::PatternBase {
   std::string keyword_;
 };
 
-/// Converts "<number> [unit]" of one dimension to the SPEC §1 unit; throws std::invalid_argument.
+/// Converts "<number> [unit]" to the conventions §1 unit; throws std::invalid_argument.
 double parse_quantity(const std::string& value, QuantityPattern::Dimension d,
                       std::string* unit = nullptr);
 

@@ -1,7 +1,7 @@
 #pragma once
 /// @file cauchy_born.h
-/// @brief The Cauchy-Born membrane of the DPD lattice (SPEC §4.3): the in-plane stresses of the
-/// periodic matrix+fibre lattice of a case under a homogeneous stretch, as a continuum
+/// @brief The Cauchy-Born membrane of the DPD lattice (conventions §4.3): the in-plane stresses of
+/// the periodic matrix+fibre lattice of a case under a homogeneous stretch, as a continuum
 /// MembraneLaw, so that the membrane solvers of continuum/membrane.h can use it in place of the
 /// GOH law.
 ///
@@ -80,9 +80,9 @@ class CauchyBornMembrane : public continuum::MembraneLaw {
 /// The GOH membrane law of a case (its goh_parameters(), frame tube or sheet, thickness H).
 continuum::GohMembraneLaw goh_membrane_law(const Case& c);
 
-/// The membrane equations (SPEC §4.1) of a case solved with any law along the case's load path:
-/// open or fixed-λz pressure sweep, axial-force sweep at the case's fixed pressure, or the sheet
-/// with equal edge forces. First column c.load_column() (P_kPa, P_mmHg or F_mN), then the
+/// The membrane equations (conventions §4.1) of a case solved with any law along the case's load
+/// path: open or fixed-λz pressure sweep, axial-force sweep at the case's fixed pressure, or the
+/// sheet with equal edge forces. First column c.load_column() (P_kPa, P_mmHg or F_mN), then the
 /// membrane sweep's columns (continuum/membrane.h), in the runner's output contract (exactly the
 /// membrane.csv / cauchy_born.csv of `mesowall run`): axial-force loads are end-ring forces of the
 /// open tube (as in the DPD run); the axial_force_mN column is the closed-vessel force when the

@@ -1,6 +1,6 @@
 #pragma once
 /// @file convergence.h
-/// @brief Convergence studies (issue 4 §4): errors of a model against its reference along a load
+/// @brief Convergence studies (conventions §7): errors of a model against its reference on a load
 /// path, the observed order fitted by least squares over refinement levels, and a
 /// ConvergenceTable-like text table (deal.II's layout: value columns plus reduction rates).
 

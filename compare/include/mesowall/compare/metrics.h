@@ -1,8 +1,8 @@
 #pragma once
 /// @file metrics.h
-/// @brief Differences between two models' tables along a load path (SPEC §6): for every column
-/// the two tables share (except the load column), the max absolute and max relative difference
-/// after interpolating the second table onto the first one's loads.
+/// @brief Differences between two models' tables along a load path (conventions §6): for every
+/// column the two tables share (except the load column), the max absolute and max relative
+/// difference after interpolating the second table onto the first one's loads.
 
 #include "mesowall/common/table.h"
 

@@ -6,7 +6,7 @@
 ///
 /// A case file holds one variant (e.g. alpha = 30 deg of figure 7); the `figures` entry lists the
 /// comparisons it belongs to (fig7, fig8a, fig8b; the baseline is in all three), the `label`
-/// names the variant. Entries (units of SPEC §1, a unit may be written after the number):
+/// names the variant. Entries (units of conventions §1, a unit may be written after the number):
 ///
 ///     set name = peel_fig7_a30          set figures = fig7         set label = 30 deg
 ///     subsection geometry   width, length, thickness, l0, precrack length, fold precrack

@@ -42,7 +42,7 @@ struct ErrorRow {
   bool pass() const { return tolerance > 0 && max_error <= tolerance; }
 };
 
-/// The goal of issue 4 for one error row (0: none): DPD against the membrane (GOH or its own
+/// The goal (conventions §7) of one error row (0: none): DPD against the membrane (GOH or its own
 /// Cauchy-Born limit) at the paper's resolution: two-fibre tube lambda_theta 1 %, lambda_z 2.5 %;
 /// sheet lambda_x, lambda_y 2 %; four-fibre tube outer diameter 2 %, axial force 5 % of its range.
 /// FE against the thick wall (sheets: against the membrane, exact for their homogeneous state)
@@ -50,7 +50,7 @@ struct ErrorRow {
 double error_goal(const Case& c, const std::string& model, const std::string& reference,
                   const std::string& quantity);
 
-/// Error decomposition of one DPD curve (SPEC §4.3): discretization = DPD vs its Cauchy-Born
+/// Error decomposition of one DPD curve (conventions §4.3): discretization = DPD vs its Cauchy-Born
 /// membrane, model form = Cauchy-Born vs GOH membrane, total = DPD vs GOH membrane.
 struct DecompositionRow {
   std::string parameters; ///< "paper" or "calibrated"

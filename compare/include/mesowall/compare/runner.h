@@ -1,7 +1,7 @@
 #pragma once
 /// @file runner.h
 /// @brief Runs the models of one case (DPD, GOH membrane, thick wall, FE, Cauchy-Born membrane),
-/// brings their tables to the output contract (SPEC §6: first column the load with its unit,
+/// brings their tables to the output contract (conventions §6: first column the load with its unit,
 /// closed-vessel axial force where the case asks for it), compares every pair of models and
 /// writes DIR/<case>/<model>.csv and summary.json atomically.
 
@@ -79,8 +79,8 @@ ModelResult run_model(const Case& c, Model m, const RunOptions& options = {});
 
 /// Brings a model's raw table to the case's output contract: first column renamed/scaled to
 /// c.load_column() (P_kPa -> P_mmHg for mmHg cases), and, for closed-vessel cases, the column
-/// axial_force_mN replaced by the closed-vessel force f = f_open − π r_in² P (SPEC §5) computed
-/// from axial_force_closed_mN if present, else from axial_force_mN and r_in_mm.
+/// axial_force_mN replaced by the closed-vessel force f = f_open − π r_in² P (conventions §5)
+/// computed from axial_force_closed_mN if present, else from axial_force_mN and r_in_mm.
 Table to_output_contract(const Case& c, Model m, Table raw);
 
 /// Runs the models, compares every pair of successful ones and (if options.write) writes
@@ -104,8 +104,8 @@ std::vector<CaseRun> run_cases(const std::vector<Case>& cases, const RunOptions&
 /// result can be reused). Every model is deterministic, the DPD included.
 std::string model_input_key(const Case& c, Model m);
 
-/// The summary.json text of a run (SPEC §6: per model wall time, particle or DoF count, steps or
-/// Newton iterations; per pair max absolute and relative difference of each quantity).
+/// The summary.json text of a run (conventions §6: per model wall time, particle or DoF count,
+/// steps or Newton iterations; per pair max absolute and relative difference of each quantity).
 std::string summary_json(const CaseRun& run);
 
 /// Writes run's CSVs and summary.json into out_dir/<case>/ atomically; returns that folder.

@@ -1,7 +1,7 @@
 #pragma once
 /// @file summary.h
 /// @brief A tiny JSON writer (no external library: string escaping, NaN/inf as null) and the
-/// summary.json of one case run (SPEC §6).
+/// summary.json of one case run (conventions §6).
 
 #include <sstream>
 #include <string>

@@ -1,7 +1,7 @@
 #pragma once
 /// @file membrane.h
-/// @brief Thin-wall (membrane) references, SPEC §4.1: a generic plane-stress MembraneLaw, the
-/// incompressible GOH membrane, and robust solvers for the tube (open ends, prescribed axial
+/// @brief Thin-wall (membrane) references, conventions §4.1: a generic plane-stress MembraneLaw,
+/// the incompressible GOH membrane, and robust solvers for the tube (open ends, prescribed axial
 /// stretch, prescribed closed-vessel axial force) and the planar sheet with equal edge forces.
 
 #include "mesowall/common/table.h"
@@ -63,7 +63,7 @@ struct TubeState {
   /// Axial resultant carried by the wall, 2π r_mid h σzz (membrane) or f + π r_in² P (thick
   /// wall): the end-ring force of an open tube (0 for open ends).
   double axial_force_wall = 0.0;
-  /// Applied axial force of a closed vessel: axial_force_wall − π r_in² P (SPEC §5).
+  /// Applied axial force of a closed vessel: axial_force_wall − π r_in² P (conventions §5).
   double axial_force_closed = 0.0;
   int n_evaluations = 0; ///< law / quadrature evaluations spent by the solver
 };
@@ -110,7 +110,7 @@ TubeState solve_tube_wall_force(const MembraneLaw& law, double R, double H, doub
 SheetState solve_sheet(const MembraneLaw& law, double Lx, double Ly, double H, double F,
                        const SheetState* guess = nullptr);
 
-/// Column names of the tube tables (SPEC §6), after the load column.
+/// Column names of the tube tables (conventions §6), after the load column.
 std::vector<std::string> tube_table_columns(const std::string& load_column);
 
 /// One table row of a tube state: load, λθ, λz, outer diameter, axial force (closed-vessel f if

@@ -1,6 +1,6 @@
 #pragma once
 /// @file thick_wall.h
-/// @brief Exact axisymmetric, incompressible thick-wall tube (SPEC §4.2): pressure and axial
+/// @brief Exact axisymmetric, incompressible thick-wall tube (conventions §4.2): pressure and axial
 /// force by Gauss-Legendre quadrature through the wall, inverted for the inner radius; open ends,
 /// prescribed axial stretch, prescribed closed-vessel axial force. The FE must converge to it.
 

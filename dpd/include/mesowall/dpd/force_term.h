@@ -63,7 +63,7 @@ class ForceTerm {
   /// Adds the virial of the term's internal forces, sum over elements e of
   /// w_e * sum_{i in e} (x_i - c_e) (x) f_i^e (c_e the element centroid, f_i^e the element's force
   /// on particle i), with w_e the mean of weight[i] over the element's particles. Divided by an
-  /// area it is the membrane stress (force per length) of the Cauchy-Born law (SPEC §4.3).
+  /// area it is the membrane stress (force per length) of the Cauchy-Born law (conventions §4.3).
   virtual void add_virial(const Positions& x, const Eigen::VectorXd& weight,
                           Eigen::Matrix3d& virial) const {}
 

@@ -1,6 +1,6 @@
 #pragma once
 /// @file particles.h
-/// @brief Structure-of-arrays particle storage of the DPD wall (SPEC §3).
+/// @brief Structure-of-arrays particle storage of the DPD wall (conventions §3).
 
 #include <Eigen/Core>
 

@@ -1,6 +1,6 @@
 #pragma once
 /// @file run.h
-/// @brief Quasi-static run of a SceneConfig along its load path: DpdRun with the SPEC §6 table.
+/// @brief Quasi-static run of a SceneConfig along its load path: DpdRun (conventions §6 table).
 
 #include <mesowall/common/table.h>
 #include <mesowall/dpd/scene.h>
@@ -19,8 +19,8 @@ struct RunOptions {
   int max_cuts = 8;             ///< load-step cutting: smallest increment 2^-max_cuts
   bool throw_on_failure = true; ///< false: return the converged rows, completed = false
   /// Tubes: a prescribed lambda_z is the middle-third stretch and a prescribed axial force is the
-  /// wall force through the middle section (SPEC §3 "Measurement"); the end-ring stretch / force
-  /// is corrected (secant / fixed point) until they match. false: imposed at the end rings.
+  /// wall force through the middle section (conventions §3 "Measurement"); the end-ring stretch /
+  /// force is corrected (secant / fixed point) until they match. false: imposed at the end rings.
   bool match_middle_section = true;
   double stretch_tolerance = 1e-7; ///< on the middle-third lambda_z (absolute)
   double force_tolerance = 1e-7;   ///< on the section force, relative to max(|f|, mu0 H l0)
@@ -64,7 +64,7 @@ void pin_rigid_modes(const Scene& scene, Constraints& constraints);
 /// prescribed axial stretch of the end rings "z_min"/"z_max" about the middle ring).
 LoadApplier make_load_applier(const Scene& scene);
 
-/// Runs the load path of config.load_path quasi-statically (SPEC §3 "Dynamics", §6).
+/// Runs the load path of config.load_path quasi-statically (conventions §3 "Dynamics", §6).
 DpdRun run_quasi_static(const SceneConfig& config, const RunOptions& options = {});
 
 /// Same, on an existing scene (built by build_scene from scene.config).

@@ -1,7 +1,7 @@
 #pragma once
 /// @file scene_config.h
 /// @brief Plain parameters of a DPD scene: what compare::Case fills from a .prm file and what
-/// dpd::build_scene() turns into particles, topology and terms. Units of SPEC §1 (mm, kPa, mN).
+/// dpd::build_scene() turns into particles, topology and terms. Units of conventions §1.
 
 #include <cmath>
 #include <cstdint>
@@ -11,7 +11,7 @@
 
 namespace mesowall::dpd {
 
-/// Elastin matrix (SPEC §3).
+/// Elastin matrix (conventions §3).
 struct MatrixConfig {
   enum class Model { wlc_pow, neo_hookean };
   Model model = Model::neo_hookean;
@@ -33,7 +33,7 @@ struct FibreLaw {
   double k2 = 0.0; ///< dimensionless
 };
 
-/// Collagen lattice (SPEC §3 "Fibre springs", "Meshes").
+/// Collagen lattice (conventions §3 "Fibre springs", "Meshes").
 struct FibreConfig {
   enum class Layout { none, two_fibre, four_fibre };
   Layout layout = Layout::two_fibre;

@@ -1,6 +1,6 @@
 #pragma once
 /// @file thickness.h
-/// @brief Local wall thickness from incompressibility (paper §2.1.1, eqs. 2.4-2.5; SPEC §3).
+/// @brief Local wall thickness from incompressibility (paper §2.1.1, eqs. 2.4-2.5; conventions §3).
 ///
 /// Triangle: \f$ h_t = h_{t,0} A_{t,0} / A_t \f$. Matrix particle: mean of the h_t of its
 /// triangles. Fibre particle f bound to triangle (1, 2, 3):

@@ -1,7 +1,7 @@
 #pragma once
 /// @file topology.h
 /// @brief Connectivity of the DPD wall: matrix edges and triangles, fibre bonds by family,
-/// fibre-to-triangle bindings, inter-layer bonds and named particle groups (SPEC §3).
+/// fibre-to-triangle bindings, inter-layer bonds and named particle groups (conventions §3).
 
 #include <Eigen/Core>
 
@@ -18,7 +18,7 @@ using Bond = std::array<int, 2>;
 using Triangle = std::array<int, 3>;
 
 /// One collagen fibre family: its bonds and, per bond, d_f0 = lattice area per bond / rest length
-/// (mm), e.g. l0 sin 2α for a diamond family of side l0 (eq. A10, SPEC §3 "Fibre springs").
+/// (mm), e.g. l0 sin 2α for a diamond family of side l0 (eq. A10, conventions §3 "Fibre springs").
 struct FibreFamily {
   std::string name;         ///< "diagonal_plus", "diagonal_minus", "circumferential", "axial", ...
   std::vector<Bond> bonds;  ///< particle pairs

@@ -1,7 +1,7 @@
 #pragma once
 /// @file fe_problem.h
-/// @brief Plain-struct interface of the deal.II finite-element reference (SPEC §4.5): describe a
-/// tube, a sheet or a Gmsh mesh, call solve_*(), get a Table (SPEC §6 columns) and run statistics.
+/// @brief Plain-struct interface of the deal.II FE reference (conventions §4.5): describe a
+/// tube, a sheet or a Gmsh mesh, call solve_*(), get a Table (conventions §6) and run statistics.
 ///
 /// Formulation: 3D total-Lagrangian finite strain, Q2 displacement with a discontinuous P1
 /// projection of the volume ratio and pressure (the three-field Q2-DGP1-DGP1 element of Simo-

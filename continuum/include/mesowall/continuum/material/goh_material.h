@@ -1,6 +1,6 @@
 #pragma once
 /// @file goh_material.h
-/// @brief The GOH/HGO strain energy (SPEC §2): neo-Hookean matrix plus any number of fibre
+/// @brief The GOH/HGO strain energy (conventions §2): neo-Hookean matrix plus any number of fibre
 /// families, in the FE form (isochoric/volumetric split, stress and consistent tangent) and in the
 /// incompressible principal form used by the membrane and thick-wall references.
 
@@ -22,7 +22,7 @@ class FibreOverflowError : public std::overflow_error {
       : std::overflow_error(what) {}
 };
 
-/// GOH material (SPEC §2).
+/// GOH material (conventions §2).
 ///
 /// Per reference volume
 /// \f[ \Psi = \frac{\mu}{2}(\bar I_1 - 3) + \sum_i \frac{k_{1i}}{2k_{2i}}

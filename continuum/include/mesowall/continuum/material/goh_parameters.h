@@ -1,6 +1,6 @@
 #pragma once
 /// @file goh_parameters.h
-/// @brief Parameters of the GOH/HGO law (SPEC §2), shared by every continuum model.
+/// @brief Parameters of the GOH/HGO law (conventions §2), shared by every continuum model.
 
 #include <Eigen/Core>
 

@@ -1,7 +1,7 @@
 #pragma once
 /// @file fibre_lattice.h
 /// @brief Flat (unrolled) collagen lattices: ±α diamonds of side l0, optionally with their
-/// horizontal (circumferential) and vertical (axial) diagonals (SPEC §3 "Meshes", "Fibre springs").
+/// horizontal (circumferential) and vertical (axial) diagonals (conventions §3.9, §3.4).
 ///
 /// Coordinates are (u, v): u across (x on a sheet, arc length Rθ on a tube), v along the axis
 /// (y on a sheet, z on a tube). Diamond vertices lie on rows v_j = v0 + j l0 cos α; in row j the
@@ -47,10 +47,10 @@ struct FibreLattice {
 
 /// Builds the lattice. Bonds whose end vertex is absent (trimmed, or beyond the last row) are
 /// omitted. d_f0 per bond: l0 sin 2α (diamond sides), l0 cos α (circumferential), l0 sin α
-/// (axial), eq. A10 and SPEC §3. Throws std::runtime_error on invalid parameters.
+/// (axial), eq. A10 and conventions §3. Throws std::runtime_error on invalid parameters.
 FibreLattice make_fibre_lattice(const FibreLatticeParams& p);
 
-/// Tube diamond side (SPEC §3 "Meshes"): the length closest to `requested` for which
+/// Tube diamond side (conventions §3 "Meshes"): the length closest to `requested` for which
 /// N = 2πR / (2 l0 sin α) is a whole number (N >= 1, written to `n_around`).
 double tube_fibre_side(double radius, double alpha, double requested, int* n_around);
 

@@ -1,7 +1,7 @@
 #pragma once
 /// @file tube.h
 /// @brief Cylindrical wall (tube axis z, mid-surface radius R, open ends): triangulated matrix,
-/// periodic around θ, with a ±α diamond fibre lattice (SPEC §3 "Meshes"; docs/meshes.md).
+/// periodic around θ, with a ±α diamond fibre lattice (conventions §3 "Meshes"; docs/meshes.md).
 
 #include <mesowall/dpd/mesh/flat_wall.h>
 #include <mesowall/dpd/scene_config.h>

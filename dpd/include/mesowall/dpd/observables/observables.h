@@ -1,6 +1,6 @@
 #pragma once
 /// @file observables.h
-/// @brief Measurements of SPEC §3 "Measurement": the one place that defines the measurement
+/// @brief Measurements of conventions §3 "Measurement": the one place that defines the measurement
 /// regions (middle third of a tube, middle half of each sheet edge).
 
 #include <mesowall/dpd/particles.h>
@@ -25,7 +25,7 @@ struct TubeRegions {
 /// tolerance 1e-9 of the length).
 TubeRegions tube_regions(const WallMesh& mesh);
 
-/// Tube measurements (SPEC §3, §6).
+/// Tube measurements (conventions §3, §6).
 struct TubeObservables {
   double lambda_theta = 0.0;   ///< mean radius of the middle third / its reference radius
   double lambda_z = 0.0;       ///< (z of last middle ring - z of first) / reference distance

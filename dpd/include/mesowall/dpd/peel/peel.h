@@ -1,6 +1,6 @@
 #pragma once
 /// @file peel.h
-/// @brief The two-layer peel test (SPEC §3 "Delamination", paper §2.4.2, §3.3, figures 6-8):
+/// @brief The two-layer peel test (conventions §3 "Delamination", paper §2.4.2, §3.3, figures 6-8):
 /// scene builder, dynamic run with breakable inter-layer bonds, ensembles over seeds, analysis.
 
 #include <mesowall/common/table.h>

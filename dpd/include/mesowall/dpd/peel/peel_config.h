@@ -1,8 +1,8 @@
 #pragma once
 /// @file peel_config.h
-/// @brief Plain parameters of the two-layer peel (delamination) test, SPEC §3 "Delamination",
+/// @brief Plain parameters of the two-layer peel (delamination) test, conventions §3.8,
 /// paper §2.4.2, §3.3, table 4, figures 6-8. Filled by compare::Case from `subsection Peel` of a
-/// .prm file and consumed by dpd::run_peel(). Units of SPEC §1 (mm, kPa, mN, s).
+/// .prm file and consumed by dpd::run_peel(). Units of conventions §1 (mm, kPa, mN, s).
 ///
 /// Geometry (see docs/delamination.md for the drawing): each layer is a width x length sheet in
 /// the x-y plane (x across the width, y along the strip = the pulling direction of the arms in the

@@ -1,7 +1,7 @@
 #pragma once
 /// @file dpd_pair_forces.h
-/// @brief DPD dissipative and random pair forces on bonded pairs (SPEC §3 "Dynamics"). Velocity
-/// dependent, so not a ForceTerm: the velocity-Verlet integrator calls it directly.
+/// @brief DPD dissipative and random pair forces on bonded pairs (conventions §3 "Dynamics").
+/// Velocity dependent, so not a ForceTerm: the velocity-Verlet integrator calls it directly.
 
 #include <mesowall/dpd/particles.h>
 #include <mesowall/dpd/topology.h>

@@ -1,6 +1,6 @@
 #pragma once
 /// @file edge_forces.h
-/// @brief Dead loads on particle groups (sheet edges, tube end rings), SPEC §3 "Loads".
+/// @brief Dead loads on particle groups (sheet edges, tube end rings), conventions §3 "Loads".
 
 #include <mesowall/dpd/force_term.h>
 #include <mesowall/dpd/wall_mesh.h>

@@ -1,6 +1,6 @@
 #pragma once
 /// @file fibre_springs.h
-/// @brief Collagen fibre springs, eq. 2.11 / A9 (SPEC §3 "Fibre springs"), tension only.
+/// @brief Collagen fibre springs, eq. 2.11 / A9 (conventions §3 "Fibre springs"), tension only.
 
 #include <mesowall/dpd/force_term.h>
 #include <mesowall/dpd/scene_config.h>

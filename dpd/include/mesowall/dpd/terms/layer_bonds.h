@@ -1,6 +1,6 @@
 #pragma once
 /// @file layer_bonds.h
-/// @brief Breakable harmonic bonds between the two layers of the peel scene (SPEC §3
+/// @brief Breakable harmonic bonds between the two layers of the peel scene (conventions §3
 /// "Delamination", paper §2.4.2, table 4).
 
 #include <mesowall/dpd/force_term.h>

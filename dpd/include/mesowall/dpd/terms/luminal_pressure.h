@@ -1,6 +1,6 @@
 #pragma once
 /// @file luminal_pressure.h
-/// @brief Luminal pressure as mid-surface face forces (SPEC §3 "Loads").
+/// @brief Luminal pressure as mid-surface face forces (conventions §3 "Loads").
 
 #include <mesowall/dpd/force_term.h>
 #include <mesowall/dpd/terms/term_geometry.h>

@@ -1,6 +1,6 @@
 #pragma once
 /// @file neo_hookean_matrix.h
-/// @brief The exact incompressible neo-Hookean matrix network (SPEC §3 "neo_hookean").
+/// @brief The exact incompressible neo-Hookean matrix network (conventions §3 "neo_hookean").
 
 #include <mesowall/dpd/force_term.h>
 #include <mesowall/dpd/wall_mesh.h>

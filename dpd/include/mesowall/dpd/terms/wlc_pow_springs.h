@@ -21,7 +21,7 @@ namespace mesowall::dpd {
 /// gives a; h = mean thickness of the two end particles (Particles::thickness), recomputed by
 /// update_coefficients() and frozen in between (initially from the mesh's h0).
 /// A spring on a free boundary (an edge of one triangle only) represents half the lattice area
-/// of an interior spring and gets half its a and k_p (area_share() 0.5; SPEC §3 stress-free
+/// of an interior spring and gets half its a and k_p (area_share() 0.5; conventions §3 stress-free
 /// springs are unaffected: zero force at l0). Without it the boundary springs carried twice the
 /// modulus of their area: the end rings of the table-1 tube were pulled in and the pressure on
 /// the tapered ends put up to 84 mN of axial force into the open tube (docs/dpd-quasi-static.md).
