@@ -197,7 +197,7 @@ struct Malformed {
   int line;
 };
 
-/// The five malformed-case classes of the issue, each as an edit of kCheapTube.
+/// The five classes of malformed case files, each as an edit of kCheapTube.
 std::vector<Malformed> malformed_cases() {
   return {
       {"unknown entry", "  set radius = 4.745 mm", "  set radios = 4.745 mm", "geometry/radios", 5},

@@ -4,9 +4,9 @@
 /// goal's tolerance, outside the default run so that CI stays green; `ctest -L gap` shows it).
 /// The lambda_theta goal (<= 1 %) is met and asserted in the default run (test_verify_dpd.cc).
 ///
-/// Measured (docs/dpd-quasi-static.md, "alpha = 30 deg tube: causes"): neo_hookean vs GOH
-/// membrane lambda_z 2.62 %, wlc_pow vs Cauchy-Born 3.7 % (7.8 % before the wlc_pow end-ring
-/// spring fix). Cause: faceting of the 20-sided polygon, second order (0.68 % / 1.0 % at 4x the
+/// Measured (docs/dpd-quasi-static.md, "Accuracy of the table-1 tube"): neo_hookean vs GOH
+/// membrane lambda_z 2.62 %, wlc_pow vs Cauchy-Born 3.7 % (7.8 % without the half coefficients
+/// of the wlc_pow boundary springs). Cause: faceting of the 20-sided polygon, second order (0.68 % / 1.0 % at 4x the
 /// particles): an axially homogeneous (infinite) DPD tube of the same lattice, which has no ends,
 /// is off by -3.2 % / -5.8 % (-0.80 % / -1.46 % at 4x); the staggered rings tilt every triangle
 /// out of the tangent plane, so its in-plane height picks up the radial offset

@@ -1,6 +1,6 @@
 /// @file test_long_tube_a30_diagnosis.cc
-/// @brief Diagnosis of the table-1 tube at alpha = 30 deg (issues 2 and 4, docs/dpd-quasi-static.md
-/// "Causes of the alpha = 30 deg tube errors"): separates end effects from the faceting of the
+/// @brief Diagnosis of the table-1 tube at alpha = 30 deg (docs/dpd-quasi-static.md, "Accuracy
+/// of the table-1 tube at alpha = 30 deg"): separates end effects from the faceting of the
 /// 20-sided polygon. Label "long" (prints tables; a few minutes).
 ///
 /// 1. Infinite (axially homogeneous) tube of the DPD lattice: the scene's terms evaluated on the

@@ -1,6 +1,6 @@
 #pragma once
 /// @file convergence_test_support.h
-/// @brief Test-only helper of the continuum convergence studies: the observed order of a
+/// @brief Test-only support of the continuum convergence studies: the observed order of a
 /// sequence of errors, fitted by least squares (no dependency on compare/, whose fit the compare
 /// tests check on their own).
 

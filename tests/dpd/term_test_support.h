@@ -111,7 +111,7 @@ inline int add_fibre_overlay(WallMesh& m, const Eigen::Vector3d& bary) {
   m.h0 = h;
   m.kind.resize(n0 + nt, ParticleKind::fibre);
   m.layer.resize(n0 + nt, 0);
-  std::map<std::pair<int, int>, int> edge_owner;
+  std::map<std::pair<int, int>, int> edge_triangle;
   FibreFamily fam;
   fam.name = "f";
   for (int t = 0; t < nt; ++t)
@@ -119,7 +119,7 @@ inline int add_fibre_overlay(WallMesh& m, const Eigen::Vector3d& bary) {
       int u = tris[t][k], v = tris[t][(k + 1) % 3];
       if (u > v)
         std::swap(u, v);
-      auto [it, ins] = edge_owner.emplace(std::make_pair(u, v), t);
+      auto [it, ins] = edge_triangle.emplace(std::make_pair(u, v), t);
       if (!ins) {
         fam.bonds.push_back({n0 + it->second, n0 + t});
         fam.d_f0.push_back(0.7 * (m.X0.col(n0 + it->second) - m.X0.col(n0 + t)).norm());

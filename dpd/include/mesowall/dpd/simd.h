@@ -1,7 +1,7 @@
 #pragma once
 /// @file simd.h
 /// @brief Two builds of the DPD engine's blocked kernels, SSE2 (the x86-64 baseline) and AVX2,
-/// chosen at run time (docs/dpd-quasi-static.md "Speed of the full DPD step").
+/// chosen at run time (docs/dpd-engine.md "Speed").
 ///
 /// A kernel body is written once, marked `MESOWALL_SIMD_BODY` (always inlined), and wrapped twice:
 /// a baseline function and a `MESOWALL_SIMD_AVX2` one (GCC/Clang `target("avx2")`); the caller

@@ -2,7 +2,7 @@
 /// @file residual.h
 /// @brief The force residual that every quasi-static solver converges on, and failure diagnosis.
 ///
-/// Definition (documented in docs/dpd-engine.md): with f_i the total force on particle i (all
+/// Definition (docs/dpd-quasi-static.md): with f_i the total force on particle i (all
 /// terms, current coefficients) and f_i^free its free components,
 ///   residual = max_i |f_i^free| / S,
 ///   S = max( max_i |f_i^ext|, max_i |f_i^fixed|, force_unit ),
