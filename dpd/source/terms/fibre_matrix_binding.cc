@@ -94,6 +94,21 @@ void FibreMatrixBinding::add_virial(const Positions& x, const Eigen::VectorXd& w
   }
 }
 
+void FibreMatrixBinding::for_each_element_virial(const Positions& x,
+                                                 const ElementVirialSink& sink) const {
+  for (std::size_t b = 0; b < p_.size(); ++b) {
+    const auto& p = p_[b];
+    const auto& w = w_[b];
+    const Vector3d kd =
+        k_ * (w[0] * x.col(p[0]) + w[1] * x.col(p[1]) + w[2] * x.col(p[2]) + w[3] * x.col(p[3]));
+    const Vector3d c = 0.25 * (x.col(p[0]) + x.col(p[1]) + x.col(p[2]) + x.col(p[3]));
+    Eigen::Matrix3d we = Eigen::Matrix3d::Zero();
+    for (int k = 0; k < 4; ++k)
+      we -= w[k] * (x.col(p[k]) - c) * kd.transpose();
+    sink(p.data(), 4, we);
+  }
+}
+
 double FibreMatrixBinding::max_distance(const Positions& x) const {
   double m = 0.0;
   for (std::size_t b = 0; b < p_.size(); ++b) {

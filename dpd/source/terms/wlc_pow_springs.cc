@@ -311,6 +311,17 @@ void WlcPowSprings::add_virial(const Positions& x, const Eigen::VectorXd& weight
   }
 }
 
+void WlcPowSprings::for_each_element_virial(const Positions& x,
+                                            const ElementVirialSink& sink) const {
+  double u, d1, d2;
+  for (std::size_t s = 0; s < springs_.size(); ++s) {
+    const Vector3d d = x.col(springs_[s][0]) - x.col(springs_[s][1]);
+    const double l = d.norm();
+    law(l, lmax_[s], a_[s], kp_[s], m_, u, d1, d2);
+    sink(springs_[s].data(), 2, (-d1 / l) * d * d.transpose());
+  }
+}
+
 std::optional<std::string> WlcPowSprings::check(const Positions& x) const {
   std::size_t n_bad = 0, worst_s = 0;
   double worst = 0.0;
