@@ -23,7 +23,7 @@ REPORT = """# mesowall verification report
 
 Command: `mesowall verify --quick` with 2 threads; models took 60.1 s wall.
 
-Contents: [goals](#goals) · [decomposition](#error-decomposition-spec-43)
+Contents: [goals](#goals) · [decomposition](#error-decomposition-conventions-43)
 
 - goals met: **1 of 2**
 
@@ -34,7 +34,7 @@ Contents: [goals](#goals) · [decomposition](#error-decomposition-spec-43)
 | tube_x | lambda_z | 0.1 % | pass |
 | sheet_y | lambda_x | 9 % | **FAIL** |
 
-## Error decomposition (SPEC §4.3)
+## Error decomposition (conventions §4.3)
 
 ```
 level  particles  error

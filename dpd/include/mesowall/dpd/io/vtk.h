@@ -39,8 +39,8 @@ void write_bonds_vtp(const std::string& path, const Scene& scene);
 /// barycentric weights; each vertex's membrane tension N_i = -V_i / A_i with A_i one third of the
 /// current area of its triangles; a triangle's N the mean of its vertices' (rotated into the
 /// triangle's plane; symmetric part), its Cauchy stress sigma = N / h_t. In a homogeneous state of
-/// a regular lattice this is the Cauchy-Born stress of SPEC §4.3 (tested against the neo-Hookean
-/// membrane). On the faceted tube the hoop tension is low by a second-order discretization error:
+/// a regular lattice this is the Cauchy-Born stress of conventions §4.3 (tested against the
+/// neo-Hookean membrane). On the faceted tube the hoop tension is low by a second-order error:
 /// -3.1 % at the table-1 N = 20 particles per ring, -0.8 % at N = 40 (the pressurised tube's hoop
 /// balance, tested).
 struct SurfaceFields {
