@@ -64,10 +64,10 @@ void header(std::ostream& s, const ReportData& data) {
     n_pass += p;
     n_goals += g;
   }
-  s << "Goals of issue 4 met: **" << n_pass << " of " << n_goals
+  s << "Accuracy goals met: **" << n_pass << " of " << n_goals
     << "** (table \"Errors along the load path\").\n\n";
   s << "Contents: [times](#cases-and-times) · [errors](#errors-along-the-load-path) · "
-       "[decomposition](#error-decomposition-spec-43) · [convergence](#convergence) · "
+       "[decomposition](#error-decomposition-conventions-43) · [convergence](#convergence) · "
        "[work precision](#work-precision) · [figures](#figures)"
     << (data.peel_section.empty() ? "" : " · [peel](#peel-tests)") << "\n\n";
 }
@@ -117,10 +117,10 @@ void errors_section(std::ostream& s, const ReportData& data) {
 }
 
 void decomposition_section(std::ostream& s, const ReportData& data) {
-  s << "\n## Error decomposition (SPEC §4.3)\n\n"
+  s << "\n## Error decomposition (conventions §4.3)\n\n"
        "discretization = DPD vs its Cauchy-Born membrane; model form = Cauchy-Born vs GOH "
        "membrane (zero for neo_hookean); total = DPD vs GOH membrane. \"calibrated\": k_a and "
-       "l_max/l0 fitted (SPEC §4.4, `compare::calibrate`) so that the Cauchy-Born membrane "
+       "l_max/l0 fitted (conventions §4.4, `compare::calibrate`) so that the Cauchy-Born membrane "
        "follows the GOH membrane.\n\n"
        "| case | parameters | quantity | discretization | model form | total |\n"
        "|---|---|---|---|---|---|\n";
@@ -135,7 +135,7 @@ void calibration_section(std::ostream& s, const ReportData& data) {
   if (std::none_of(data.cases.begin(), data.cases.end(),
                    [](const CaseReport& c) { return c.calibration.has_value(); }))
     return;
-  s << "\n## Calibration of wlc_pow (SPEC §4.4)\n\n| case | k_a (kPa) | l_max/l0 | max "
+  s << "\n## Calibration of wlc_pow (conventions §4.4)\n\n| case | k_a (kPa) | l_max/l0 | max "
        "error CB vs GOH | rms |\n|---|---|---|---|---|\n";
   for (const auto& c : data.cases) {
     if (!c.calibration)
