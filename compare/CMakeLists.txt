@@ -1,5 +1,5 @@
 # compare: case files, the DPD <-> continuum judge, and the mesowall program.
-file(GLOB MESOWALL_COMPARE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/source/*.cc)
+file(GLOB_RECURSE MESOWALL_COMPARE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/source/*.cc)
 add_library(mesowall_compare STATIC ${MESOWALL_COMPARE_SOURCES})
 target_include_directories(mesowall_compare PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(mesowall_compare PUBLIC mesowall_dpd mesowall_continuum)

@@ -162,7 +162,7 @@ std::vector<Case> all_cases(const std::string& dir) {
   if (!fs::is_directory(dir))
     throw UsageError("no case directory '" + dir + "' (use --cases DIR)");
   for (const auto& f : fs::directory_iterator(dir))
-    if (f.path().extension() == ".prm" && f.path().filename().string().rfind("peel_", 0) != 0)
+    if (f.path().extension() == ".prm" && !is_peel_case_file(f.path().string()))
       files.push_back(f.path());
   std::sort(files.begin(), files.end());
   std::vector<Case> cases;
@@ -180,11 +180,11 @@ std::vector<std::size_t> representative_cases(const std::vector<Case>& cases) {
   for (std::size_t k = 0; k < cases.size(); ++k) {
     const Case& c = cases[k];
     const std::string family = !c.is_tube() ? "sheet"
-                               : c.material.layout == dpd::FibreConfig::Layout::four_fibre
+                               : c.fibres.layout == dpd::FibreConfig::Layout::four_fibre
                                    ? "four-fibre"
                                    : "tube";
     auto good = [](const Case& x) {
-      return x.dpd.matrix_model == dpd::MatrixConfig::Model::neo_hookean &&
+      return x.matrix.model == dpd::MatrixConfig::Model::neo_hookean &&
              x.loading.protocol != Protocol::axial_force;
     };
     auto it = best.find(family);
@@ -232,7 +232,7 @@ int cmd_verify(const Args& a, std::ostream& out, std::ostream& err) {
       so.fe_levels = 3;             // Q1: levels 0, 1, 2
       so.fe_levels_high_degree = 2; // Q2: levels 0, 1 (level 2 costs minutes per case)
       so.fe_degrees = {1, 2};
-      so.dpd_tolerances = {1e-2, 1e-4, 1e-6, cases[k].dpd.force_tolerance};
+      so.dpd_tolerances = {1e-2, 1e-4, 1e-6, cases[k].solver.force_tolerance};
       std::sort(so.dpd_tolerances.begin(), so.dpd_tolerances.end());
       so.dpd_tolerances.erase(std::unique(so.dpd_tolerances.begin(), so.dpd_tolerances.end()),
                               so.dpd_tolerances.end());
@@ -415,8 +415,8 @@ commands:
   calibrate CASE.prm [--out DIR] [--write-case FILE.prm]
       fit k_a and l_max/l0 of a wlc_pow case to the GOH membrane (Cauchy-Born, no particle
       run); DIR/<case>/calibration.csv and optionally a calibrated copy of the case file
-  template
-      print a case file with every entry at its default
+  template [peel]
+      print a case file (tube or sheet; peel: a peel case) with every entry at its default
   --help
       this text
 
@@ -449,9 +449,9 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
     if (cmd == "calibrate")
       return cmd_calibrate(parse_args(args, 1, {"--out", "--write-case"}), out);
     if (cmd == "template") {
-      if (args.size() != 1)
-        throw UsageError("template takes no arguments");
-      out << case_template();
+      if (args.size() > 2 || (args.size() == 2 && args[1] != "peel"))
+        throw UsageError("template takes no argument, or 'peel'");
+      out << (args.size() == 2 ? peel_case_template() : case_template());
       return 0;
     }
     throw UsageError("unknown command '" + cmd + "'");

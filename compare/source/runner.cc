@@ -388,38 +388,6 @@ void finish_case(CaseRun& out, const RunOptions& options, bool write,
 
 } // namespace
 
-std::string model_input_key(const Case& c, Model m) {
-  std::ostringstream k;
-  k << std::setprecision(17) << to_string(m) << '|';
-  const auto& g = c.geometry;
-  k << static_cast<int>(g.kind) << ' ' << g.radius << ' ' << g.length << ' ' << g.width << ' '
-    << g.thickness << '|';
-  const auto& mt = c.material;
-  k << static_cast<int>(mt.layout) << ' ' << mt.mu0 << ' ' << mt.alpha_deg << ' ' << mt.diagonal.k1
-    << ' ' << mt.diagonal.k2 << ' ' << mt.circumferential.k1 << ' ' << mt.circumferential.k2 << ' '
-    << mt.axial.k1 << ' ' << mt.axial.k2 << ' ' << mt.kappa << '|';
-  const auto& l = c.loading;
-  k << static_cast<int>(l.protocol) << ' ' << l.pressure_in_mmHg << ' ' << l.max_load << ' '
-    << l.n_steps << ' ' << l.fixed_pressure_kPa << ' ' << l.axial_stretch << ' '
-    << l.n_preload_steps << ' ' << l.closed_vessel_axial_force << '|';
-  if (m == Model::thickwall || m == Model::fe) {
-    const auto& n = c.continuum;
-    k << n.thick_wall_points << ' ' << n.fe_bulk_ratio << '|';
-    if (m == Model::fe)
-      k << n.fe_refinement << ' ' << n.fe_degree << ' ' << n.fe_n_axial_cells << ' '
-        << n.fe_n_radial_cells << ' ' << n.fe_n_circumferential_cells << '|';
-  }
-  if (m == Model::cauchy_born || m == Model::dpd) { // the lattice of the DPD side
-    const auto& d = c.dpd;
-    k << static_cast<int>(d.matrix_model) << ' ' << d.l0 << ' ' << d.fibre_l0 << ' ' << static_cast<int>(d.fibre_end_rows) << ' ' << d.refinement
-      << ' ' << d.k_a << ' ' << d.l_max_ratio << ' ' << d.pow_exponent << ' ' << d.k_mf << '|';
-  }
-  if (m == Model::dpd) // the particle run itself (deterministic: equal inputs, equal result)
-    k << c.dpd.bending_stiffness << ' ' << c.dpd.curvature_difference_stiffness << ' ' << static_cast<int>(c.dpd.method) << ' ' << c.dpd.force_tolerance << ' '
-      << c.dpd.max_iterations << ' ' << c.dpd.n_threads << '|';
-  return k.str();
-}
-
 CaseRun run_case(const Case& c, const RunOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   CaseRun out;
@@ -496,9 +464,9 @@ std::vector<CaseRun> run_cases(const std::vector<Case>& cases, const RunOptions&
                (c.loading.n_steps + 1);
       const double area = c.is_tube() ? 2.0 * M_PI * c.geometry.radius * c.geometry.length
                                       : c.geometry.width * c.geometry.length;
-      const double l = c.dpd.l0 / std::ldexp(1.0, c.dpd.refinement);
+      const double l = c.geometry.l0 / std::ldexp(1.0, c.geometry.refinement);
       return std::pow(area / (l * l), 1.2) * (c.loading.n_steps + 1 + c.n_preload_steps()) /
-             std::max(1e-12, std::pow(c.dpd.force_tolerance, 0.05));
+             std::max(1e-12, std::pow(c.solver.force_tolerance, 0.05));
     };
     std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
       const int ra = cost_rank(tasks[a].model), rb = cost_rank(tasks[b].model);
@@ -617,7 +585,7 @@ std::string summary_json(const CaseRun& run) {
   w.key("load_column").value(c.load_column());
   w.key("geometry").value(c.is_tube() ? "tube" : "sheet");
   w.key("matrix_model")
-      .value(c.dpd.matrix_model == dpd::MatrixConfig::Model::wlc_pow ? "wlc_pow" : "neo_hookean");
+      .value(c.matrix.model == dpd::MatrixConfig::Model::wlc_pow ? "wlc_pow" : "neo_hookean");
   w.key("wall_seconds").value(run.wall_seconds);
   w.key("elapsed_seconds").value(run.elapsed_seconds);
   double cpu = 0.0;

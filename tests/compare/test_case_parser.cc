@@ -102,10 +102,10 @@ TEST(CaseParser, MatrixStabiliserStiffnessesAreEnergiesDefaultingToAbsent) {
     double (*in_scene)(const Case&);
   };
   const std::vector<Entry> entries = {
-      {"matrix bending stiffness", [](const Case& c) { return c.dpd.bending_stiffness; },
+      {"matrix bending stiffness", [](const Case& c) { return c.matrix.bending_stiffness; },
        [](const Case& c) { return c.to_scene_config().matrix.bending_stiffness; }},
       {"matrix curvature difference stiffness",
-       [](const Case& c) { return c.dpd.curvature_difference_stiffness; },
+       [](const Case& c) { return c.matrix.curvature_difference_stiffness; },
        [](const Case& c) { return c.to_scene_config().matrix.curvature_difference_stiffness; }}};
   const Case c0 = parse_case_string(kMinimalTube, "small.prm");
   for (const Entry& e : entries) {
@@ -130,7 +130,7 @@ TEST(CaseParser, MatrixStabiliserStiffnessesAreEnergiesDefaultingToAbsent) {
 TEST(CaseParser, AngleInRadiansConvertsToDegrees) {
   const Case c =
       parse_case_string(with(kMinimalTube, "set alpha = 30 deg", "set alpha = 0.5 rad"), "x.prm");
-  EXPECT_NEAR(c.material.alpha_deg, 28.64788975654116, 1e-10);
+  EXPECT_NEAR(c.fibres.alpha_deg, 28.64788975654116, 1e-10);
 }
 
 TEST(CaseParser, UnknownEntryNamesFileLineEntry) {
@@ -222,7 +222,7 @@ TEST(CaseFiles, EveryCaseInCasesParses) {
   const fs::path dir = cases_dir();
   int n = 0;
   for (const auto& f : fs::directory_iterator(dir)) {
-    if (f.path().extension() != ".prm" || f.path().filename().string().rfind("peel_", 0) == 0)
+    if (f.path().extension() != ".prm" || case_file_kind(f.path().string()) == CaseKind::peel)
       continue;
     SCOPED_TRACE(f.path().string());
     const Case c = parse_case_file(f.path().string());
@@ -237,9 +237,9 @@ TEST(CaseFiles, EveryCaseInCasesParses) {
 TEST(CaseFiles, CarotidCasesMatchTableThree) {
   const Case c = parse_case_file((cases_dir() / "carotid_fl_p100.prm").string());
   EXPECT_NEAR(c.geometry.radius + c.geometry.thickness / 2, 0.447 / 2, 1e-12);
-  EXPECT_DOUBLE_EQ(c.dpd.l0, 0.04277);
-  EXPECT_DOUBLE_EQ(c.dpd.k_a, 0.0);
-  EXPECT_DOUBLE_EQ(c.dpd.l_max_ratio, 2.0);
+  EXPECT_DOUBLE_EQ(c.geometry.l0, 0.04277);
+  EXPECT_DOUBLE_EQ(c.matrix.k_a, 0.0);
+  EXPECT_DOUBLE_EQ(c.matrix.l_max_ratio, 2.0);
   EXPECT_NEAR(c.loading.fixed_pressure_kPa, 100 * 0.133322, 1e-12);
   EXPECT_EQ(c.load_column(), "F_mN");
   EXPECT_TRUE(c.loading.closed_vessel_axial_force);

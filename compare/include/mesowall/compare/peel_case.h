@@ -1,23 +1,12 @@
 #pragma once
 /// @file peel_case.h
-/// @brief Peel (delamination) case files cases/peel_*.prm (paper figures 6-8, table 4): parser
-/// with file:line:entry errors, the run of one case (every seed, the ensemble mean, snapshots,
+/// @brief Peel (delamination) case files (geometry/kind = peel; paper figures 6-8, table 4):
+/// parser with file:line:entry errors, the run of one case (every seed, the ensemble mean, snapshots,
 /// summary.json, plots) and the peel section of the verification report.
 ///
 /// A case file holds one variant (e.g. alpha = 30 deg of figure 7); the `figures` entry lists the
 /// comparisons it belongs to (fig7, fig8a, fig8b; the baseline is in all three), the `label`
-/// names the variant. Entries (units of SPEC §1, a unit may be written after the number):
-///
-///     set name = peel_fig7_a30          set figures = fig7         set label = 30 deg
-///     subsection geometry   width, length, thickness, l0, precrack length, fold precrack
-///     subsection material   mu0, alpha, k1, k2, k_mf, fibres (two_fibre|none)
-///     subsection interface  k_mm mean, k_mm sd, l_crit mean, l_crit sd, truncation
-///     subsection drive      travel per step, pull velocity, drag factor, grip drag factor,
-///                           release travel, end displacement, time step safety, max steps,
-///                           gamma fraction, temperature
-///     subsection ensemble   seeds, threads, output rows, snapshots
-///
-/// `mesowall template-peel` is not provided: peel_case_template() returns a documented file.
+/// names the variant. Its entries: parameters/peel_parameters.h.
 
 #include "mesowall/dpd/peel/peel.h"
 
@@ -37,9 +26,12 @@ struct PeelCase {
   std::string label; ///< variant name in that group's legend
   std::string file;  ///< the file it was read from
   dpd::PeelConfig config;
+
+  /// Every entry at its declared default.
+  PeelCase();
 };
 
-/// True for a file name of the form peel_*.prm (these are peel cases, not compare::Case files).
+/// True for a .prm file whose content is a peel case (geometry/kind = peel), whatever its name.
 bool is_peel_case_file(const std::string& path);
 
 /// Parses and validates a peel case file; throws CaseError ("<file>:<line>: entry '<name>': ...").
@@ -95,7 +87,7 @@ double steady_peel_force(const mesowall::Table& table);
 /// listed as not run. This is the function the report calls.
 std::string peel_report_section(const std::string& dir, const std::vector<PeelCase>& cases);
 
-/// For `mesowall verify`: runs every peel_*.prm of case_dir into out_dir (PeelCaseOptions::quick
+/// For `mesowall verify`: runs every peel case of case_dir into out_dir (PeelCaseOptions::quick
 /// as given; a failing case is reported on `progress` and counted in *n_failed) and returns
 /// peel_report_section(out_dir, cases), to be appended to out_dir/report.md.
 std::string run_peel_cases_for_report(const std::string& case_dir, const std::string& out_dir,
@@ -103,7 +95,7 @@ std::string run_peel_cases_for_report(const std::string& case_dir, const std::st
                                       const std::function<void(const std::string&)>& progress,
                                       int* n_failed = nullptr);
 
-/// Reads every peel_*.prm of a case directory (sorted by name); throws CaseError on the first bad
+/// Reads every peel case (is_peel_case_file) of a case directory (sorted by name); throws CaseError on the first bad
 /// file.
 std::vector<PeelCase> all_peel_cases(const std::string& case_dir);
 

@@ -8,6 +8,7 @@
 #include "mesowall/common/table.h"
 #include "mesowall/compare/case.h"
 #include "mesowall/compare/metrics.h"
+#include "mesowall/compare/pipeline/cache_key.h"
 
 #include <functional>
 #include <string>
@@ -99,10 +100,6 @@ CaseRun run_case(const Case& c, const RunOptions& options = {});
 /// called with it, serialised with the progress lines. Returns the runs in the order of `cases`.
 std::vector<CaseRun> run_cases(const std::vector<Case>& cases, const RunOptions& options,
                                const std::function<void(const CaseRun&)>& on_case = nullptr);
-
-/// A key that is equal for two cases exactly when model m gets the same inputs in both (so its
-/// result can be reused). Every model is deterministic, the DPD included.
-std::string model_input_key(const Case& c, Model m);
 
 /// The summary.json text of a run (SPEC §6: per model wall time, particle or DoF count, steps or
 /// Newton iterations; per pair max absolute and relative difference of each quantity).
