@@ -6,6 +6,8 @@
 
 #include "mesowall/compare/parameters/case_parameters.h"
 #include "mesowall/compare/parameters/parameter_file.h"
+#include "mesowall/compare/parameters/peel_parameters.h"
+#include "mesowall/compare/peel_case.h"
 
 #include <algorithm>
 #include <cmath>
@@ -48,8 +50,8 @@ void check_geometry(const Case& c, const ParameterFile& f) {
   if (c.is_tube() && g.thickness >= 2.0 * g.radius)
     throw f.error("geometry/thickness",
                   "must be smaller than the tube diameter 2R = " + fmt(2.0 * g.radius) + " mm");
-  const double smallest = c.is_tube() ? std::min(2.0 * M_PI * g.radius, g.length)
-                                      : std::min(g.width, g.length);
+  const double smallest =
+      c.is_tube() ? std::min(2.0 * M_PI * g.radius, g.length) : std::min(g.width, g.length);
   if (g.l0 > 0.5 * smallest)
     throw f.error("dpd/l0", "larger than half the smallest wall dimension (" + fmt(smallest) +
                                 " mm): the mesh would have fewer than two cells across");
@@ -101,8 +103,8 @@ void check_dpd_can_run(const Case& c, const ParameterFile& f) {
     throw f.error("material/alpha", "the dpd fibre lattice needs 0 < alpha < 90 deg (its "
                                     "diamonds degenerate at 0 and 90)");
   if (c.is_tube()) {
-    const long around =
-        std::lround(2.0 * M_PI * c.geometry.radius / c.geometry.l0) << c.geometry.refinement;
+    const long around = std::lround(2.0 * M_PI * c.geometry.radius / c.geometry.l0)
+                        << c.geometry.refinement;
     if (around < min_particles_around)
       throw f.error("dpd/l0", "gives " + std::to_string(around) +
                                   " particles around the tube (the dpd model needs at least " +
@@ -111,21 +113,43 @@ void check_dpd_can_run(const Case& c, const ParameterFile& f) {
   }
 }
 
+/// A peel case without its kind fails the model schema on an entry of the peel schema: say so.
+CaseError with_peel_hint(const CaseError& e) {
+  if (e.problem.rfind("unknown", 0) != 0)
+    return e;
+  for (const auto& p : parameters::declared_entries([](Entries& x) {
+         PeelCase scratch;
+         parameters::entries_of(x, scratch);
+       }))
+    if (p.qualified() == e.entry || p.path == e.entry)
+      return CaseError(e.file, e.line, e.entry,
+                       e.problem + " (of a tube or sheet case; a peel case says kind = peel in "
+                                   "subsection geometry)",
+                       e.value);
+  return e;
+}
+
 } // namespace
 
 CaseKind case_kind(const std::string& text) {
   return parameters::peek_entry(text, "geometry", "kind") == "peel" ? CaseKind::peel
-                                                                     : CaseKind::model;
+                                                                    : CaseKind::model;
 }
 
-CaseKind case_file_kind(const std::string& path) { return case_kind(read_case_text(path)); }
+CaseKind case_file_kind(const std::string& path) {
+  return case_kind(read_case_text(path));
+}
 
 Case parse_case_string(const std::string& text, const std::string& file_name) {
   ParameterFile f(case_schema);
   if (case_kind(text) == CaseKind::peel)
     throw CaseError(file_name, 0, "geometry/kind",
                     "a peel case, not a tube or sheet case (read by the peel case parser)", "peel");
-  f.parse(text, file_name);
+  try {
+    f.parse(text, file_name);
+  } catch (const CaseError& e) {
+    throw with_peel_hint(e);
+  }
   Case c;
   f.read([&c](Entries& e) { parameters::entries_of(e, c); });
   c.file = file_name;
@@ -153,9 +177,9 @@ Case parse_case_file(const std::string& path) {
 }
 
 std::string case_template() {
-  return parameters::template_text(case_schema,
-                                   "mesowall case file (tube or sheet): every entry at its default\n"
-                                   "units: mm, kPa, mN, deg unless written after the number");
+  return parameters::template_text(
+      case_schema, "mesowall case file (tube or sheet): every entry at its default\n"
+                   "units: mm, kPa, mN, deg unless written after the number");
 }
 
 } // namespace mesowall::compare

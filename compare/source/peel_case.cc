@@ -50,6 +50,8 @@ void peel_schema(parameters::Entries& e) {
 void check_peel_case(const PeelCase& c, const parameters::ParameterFile& f) {
   if (!f.is_set("name"))
     throw CaseError(f.file(), 0, "name", "missing (every peel case names its output folder)", "");
+  if (c.name.empty())
+    throw f.error("name", "must be a non-empty name without spaces or slashes");
   if (!f.is_set("label"))
     throw CaseError(f.file(), 0, "label", "missing (the variant's name in the figure legend)", "");
   const auto& pc = c.config;

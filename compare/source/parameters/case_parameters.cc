@@ -26,24 +26,11 @@ const ModelSet particles = models({Model::dpd});
 const ModelSet thick_wall = models({Model::thickwall});
 const ModelSet fe = models({Model::fe});
 
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r\n");
-  if (b == std::string::npos)
-    return "";
-  const auto e = s.find_last_not_of(" \t\r\n");
-  return s.substr(b, e - b + 1);
-}
-
-std::string exact(double x) {
-  std::ostringstream o;
-  o << std::setprecision(17) << x;
-  return o.str();
-}
-
 /// A quantity that keeps the unit as written (the output columns follow it).
 Entries::Field quantity_with_unit(double& x, std::string& unit, const QuantityPattern& p) {
-  return Entries::Field{[&x, &unit] { return exact(x) + (unit.empty() ? "" : " " + unit); },
-                        [&x, &unit, p](const std::string& v) { x = p.convert(v, &unit); }};
+  return Entries::Field{
+      [&x, &unit] { return full_precision(x) + (unit.empty() ? "" : " " + unit); },
+      [&x, &unit, p](const std::string& v) { x = p.convert(v, &unit); }};
 }
 
 /// The family entries k1, k2 of one collagen family in subsection `path`.
@@ -82,12 +69,12 @@ void entries_of(Entries& e, dpd::MatrixConfig& m, const MatrixPlacement& where) 
   e.quantity("mu0", m.mu0, QuantityPattern(Dim::pressure, 0, inf, false), "7.64 kPa",
              "matrix shear modulus");
   e.section(where.network, lattice);
-  e.selection<M>("matrix model", m.model, {{"neo_hookean", M::neo_hookean}, {"wlc_pow", M::wlc_pow}},
-                 "neo_hookean",
+  e.selection<M>("matrix model", m.model,
+                 {{"neo_hookean", M::neo_hookean}, {"wlc_pow", M::wlc_pow}}, "neo_hookean",
                  "exact cotangent network (neo_hookean) or the paper's WLC+POW springs with the "
                  "area constraint (wlc_pow)");
-  e.quantity("k_a", m.k_a, QuantityPattern(Dim::pressure, 0, inf, true, "default"), -1.0,
-             "default", "wlc_pow area constraint of eq. 2.10; default: k_a = mu0");
+  e.quantity("k_a", m.k_a, QuantityPattern(Dim::pressure, 0, inf, true, "default"), -1.0, "default",
+             "wlc_pow area constraint of eq. 2.10; default: k_a = mu0");
   e.quantity("l_max ratio", m.l_max_ratio, QuantityPattern(Dim::none, 1, inf, false), "5",
              "wlc_pow: l_max / l0 of the WLC springs");
   e.quantity("pow exponent", m.pow_exponent, QuantityPattern(Dim::none, 0, inf, false), "2",

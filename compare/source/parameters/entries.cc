@@ -19,7 +19,9 @@ ModelSet models(std::initializer_list<Model> list) {
   return s;
 }
 
-bool contains(ModelSet s, Model m) { return (s >> static_cast<unsigned>(m)) & 1u; }
+bool contains(ModelSet s, Model m) {
+  return (s >> static_cast<unsigned>(m)) & 1u;
+}
 
 std::string selection_names(const std::vector<std::string>& names) {
   std::string s;
@@ -28,16 +30,19 @@ std::string selection_names(const std::vector<std::string>& names) {
   return s;
 }
 
-namespace {
-
-/// Full precision: equal text, equal double.
-std::string exact(double x) {
+std::string full_precision(double x) {
   std::ostringstream o;
   o << std::setprecision(17) << x;
   return o.str();
 }
 
-} // namespace
+std::string trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t\r\n");
+  if (b == std::string::npos)
+    return "";
+  const auto e = s.find_last_not_of(" \t\r\n");
+  return s.substr(b, e - b + 1);
+}
 
 void Entries::section(const std::string& path, ModelSet readers) {
   path_ = path;
@@ -53,7 +58,8 @@ void Entries::quantity(const std::string& name, double& x, const QuantityPattern
                        const std::string& default_value, const std::string& doc) {
   auto p = std::make_shared<QuantityPattern>(pattern);
   entry(name, p, default_value, doc,
-        Field{[&x] { return exact(x); }, [&x, p](const std::string& v) { x = p->convert(v); }});
+        Field{[&x] { return full_precision(x); },
+              [&x, p](const std::string& v) { x = p->convert(v); }});
 }
 
 void Entries::quantity(const std::string& name, double& x, const QuantityPattern& pattern,
@@ -61,7 +67,7 @@ void Entries::quantity(const std::string& name, double& x, const QuantityPattern
                        const std::string& doc) {
   auto p = std::make_shared<QuantityPattern>(pattern);
   entry(name, p, default_value, doc,
-        Field{[&x] { return exact(x); },
+        Field{[&x] { return full_precision(x); },
               [&x, p, keyword_value](const std::string& v) {
                 x = v == p->keyword() ? keyword_value : p->convert(v);
               }});
@@ -69,17 +75,17 @@ void Entries::quantity(const std::string& name, double& x, const QuantityPattern
 
 void Entries::integer(const std::string& name, int& x, int min, int max,
                       const std::string& default_value, const std::string& doc) {
-  entry(name, std::make_shared<P::Integer>(min, max), default_value, doc,
-        Field{[&x] { return std::to_string(x); },
-              [&x](const std::string& v) { x = std::stoi(v); }});
+  entry(
+      name, std::make_shared<P::Integer>(min, max), default_value, doc,
+      Field{[&x] { return std::to_string(x); }, [&x](const std::string& v) { x = std::stoi(v); }});
 }
 
 void Entries::integer(const std::string& name, long& x, long min, long max,
                       const std::string& default_value, const std::string& doc) {
-  entry(name, std::make_shared<P::Integer>(static_cast<int>(min), static_cast<int>(max)),
-        default_value, doc,
-        Field{[&x] { return std::to_string(x); },
-              [&x](const std::string& v) { x = std::stol(v); }});
+  entry(
+      name, std::make_shared<P::Integer>(static_cast<int>(min), static_cast<int>(max)),
+      default_value, doc,
+      Field{[&x] { return std::to_string(x); }, [&x](const std::string& v) { x = std::stol(v); }});
 }
 
 void Entries::boolean(const std::string& name, bool& x, const std::string& default_value,

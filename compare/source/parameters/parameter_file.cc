@@ -21,6 +21,12 @@
 
 namespace mesowall::compare::parameters {
 
+/// The entry whose value last failed to match its pattern, and that value.
+struct Mismatch {
+  std::string entry, value;
+  const dealii::Patterns::PatternBase* pattern = nullptr;
+};
+
 namespace {
 
 namespace P = dealii::Patterns;
@@ -32,14 +38,6 @@ std::vector<std::string> split_path(const std::string& path) {
   while (std::getline(s, p, '/'))
     parts.push_back(p);
   return parts;
-}
-
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r\n");
-  if (b == std::string::npos)
-    return "";
-  const auto e = s.find_last_not_of(" \t\r\n");
-  return s.substr(b, e - b + 1);
 }
 
 /// Collects the declared entries.
@@ -54,7 +52,8 @@ class Declaration : public Entries {
 /// Hands out the text one line per underflow, so that `lines` is the line deal.II is reading.
 class LineBuffer : public std::streambuf {
  public:
-  explicit LineBuffer(const std::string& text) : text_(text) {}
+  explicit LineBuffer(const std::string& text)
+      : text_(text) {}
   int lines = 0;
 
  protected:
@@ -74,12 +73,6 @@ class LineBuffer : public std::streambuf {
   const std::string& text_;
   std::size_t pos_ = 0;
   std::string line_;
-};
-
-/// A pattern that remembers which entry last failed to match, and with what value.
-struct Mismatch {
-  std::string entry, value;
-  const P::PatternBase* pattern = nullptr;
 };
 
 class RecordingPattern : public P::PatternBase {
@@ -192,14 +185,69 @@ std::vector<Entries::Info> declared_entries(const Schema& schema) {
   return d.entries;
 }
 
-ParameterFile::ParameterFile(const Schema& schema) : entries_(declared_entries(schema)) {}
+ParameterFile::ParameterFile(const Schema& schema)
+    : entries_(declared_entries(schema)) {}
 
-void ParameterFile::parse(const std::string& text, const std::string& file) {
-  file_ = file;
-  n_lines_ = count_lines(text);
-  set_.clear();
-  LineBuffer buffer(text);
-  auto mismatch = std::make_shared<Mismatch>();
+namespace {
+
+/// The CaseError of an exception of deal.II's parser at `line` (the line the buffer was on).
+CaseError grammar_error(const dealii::ExceptionBase& e, const std::vector<Entries::Info>& entries,
+                        const std::string& text, const std::string& file, int line, int n_lines) {
+  std::ostringstream o;
+  e.print_info(o);
+  const std::string msg = o.str();
+  std::smatch mt;
+  if (std::regex_search(msg, mt, std::regex("Line <(\\d+)>")))
+    line = std::stoi(mt[1]);
+  const std::string here = subsection_at(entries, text, line);
+  const std::string raw = trim(line_of(text, line));
+  const auto has = [&msg](const char* s) { return msg.find(s) != std::string::npos; };
+  if (std::regex_search(msg, mt, std::regex("No entry with name <(.*)> was declared"))) {
+    const auto eq = raw.find('=');
+    return CaseError(file, line, join(here, mt[1]),
+                     here.empty() ? "unknown entry at top level"
+                                  : "unknown entry in subsection '" + here + "'",
+                     eq == std::string::npos ? std::string() : trim(raw.substr(eq + 1)));
+  }
+  if (std::regex_search(msg, mt, std::regex("no such subsection to be entered: (.*)"))) {
+    std::string path = trim(mt[1]);
+    std::replace(path.begin(), path.end(), '.', '/');
+    return CaseError(file, line, path, "unknown subsection", last_component(path));
+  }
+  if (has("Invalid format of 'set'"))
+    return CaseError(file, line, join(here, trim(raw.substr(std::min<std::size_t>(3, raw.size())))),
+                     "missing '=' and value", "");
+  if (has("no subsection to leave"))
+    return CaseError(file, line, "end", "'end' without an open subsection", raw);
+  if (has("Invalid content after 'end'"))
+    return CaseError(file, line, here, "unexpected text after 'end'", raw);
+  if (has("unequal numbers of 'subsection' and 'end'")) {
+    const std::string open = subsection_at(entries, text, n_lines + 1);
+    return CaseError(file, n_lines, open.empty() ? "end" : open,
+                     "subsection not closed by 'end' before the end of the file",
+                     last_component(open));
+  }
+  if (has("could not be parsed"))
+    return CaseError(file, line, here.empty() ? "-" : here,
+                     "cannot parse line (expected subsection, set or end)", raw);
+  return CaseError(file, line, here.empty() ? "-" : here,
+                   "rejected by the parameter parser: " +
+                       trim(std::regex_replace(msg, std::regex("\\s+"), " ")),
+                   raw);
+}
+
+/// Why a value does not match its pattern.
+std::string mismatch_reason(const Mismatch& m) {
+  if (auto qp = dynamic_cast<const QuantityPattern*>(m.pattern))
+    return qp->explain(m.value);
+  if (trim(m.value).empty())
+    return "missing value";
+  return "does not match " + (m.pattern ? m.pattern->description(P::PatternBase::Text) : "");
+}
+
+} // namespace
+
+void ParameterFile::declare(const std::shared_ptr<Mismatch>& mismatch) {
   for (const auto& e : entries_) {
     const auto parts = split_path(e.path);
     for (const auto& s : parts)
@@ -217,10 +265,21 @@ void ParameterFile::parse(const std::string& text, const std::string& file) {
     for (std::size_t k = 0; k < parts.size(); ++k)
       prm_.leave_subsection();
   }
+}
+
+void ParameterFile::parse(const std::string& text, const std::string& file) {
+  file_ = file;
+  n_lines_ = count_lines(text);
+  auto mismatch = std::make_shared<Mismatch>();
+  declare(mismatch);
+  LineBuffer buffer(text);
   std::istream in(&buffer);
   struct Tracking { // the actions record lines during this parse only
     const int*& p;
-    Tracking(const int*& p_, const int* line) : p(p_) { p = line; }
+    Tracking(const int*& p_, const int* line)
+        : p(p_) {
+      p = line;
+    }
     ~Tracking() { p = nullptr; }
   } tracking(current_line_, &buffer.lines);
   try {
@@ -229,61 +288,10 @@ void ParameterFile::parse(const std::string& text, const std::string& file) {
     throw CaseError(file, e.line, e.entry,
                     "set twice (first on line " + std::to_string(e.first_line) + ")", e.value);
   } catch (const dealii::ParameterHandler::ExcInvalidEntryForPattern&) {
-    const Mismatch m = *mismatch;
-    std::string why;
-    if (auto qp = dynamic_cast<const QuantityPattern*>(m.pattern))
-      why = qp->explain(m.value);
-    else if (trim(m.value).empty())
-      why = "missing value";
-    else
-      why = "does not match " + (m.pattern ? m.pattern->description(P::PatternBase::Text) : "");
-    throw CaseError(file, buffer.lines, m.entry, why, m.value);
+    throw CaseError(file, buffer.lines, mismatch->entry, mismatch_reason(*mismatch),
+                    mismatch->value);
   } catch (const dealii::ExceptionBase& e) {
-    std::ostringstream o;
-    e.print_info(o);
-    const std::string msg = o.str();
-    std::smatch mt;
-    int line = buffer.lines;
-    if (std::regex_search(msg, mt, std::regex("Line <(\\d+)>")))
-      line = std::stoi(mt[1]);
-    const std::string here = subsection_at(entries_, text, line);
-    const std::string raw = trim(line_of(text, line));
-    if (std::regex_search(msg, mt, std::regex("No entry with name <(.*)> was declared"))) {
-      const std::string q = join(here, mt[1]);
-      const std::string value = raw.find('=') == std::string::npos
-                                    ? std::string()
-                                    : trim(raw.substr(raw.find('=') + 1));
-      throw CaseError(file, line, q,
-                      here.empty() ? "unknown entry at top level"
-                                   : "unknown entry in subsection '" + here + "'",
-                      value);
-    }
-    if (std::regex_search(msg, mt, std::regex("no such subsection to be entered: (.*)"))) {
-      std::string path = trim(mt[1]);
-      std::replace(path.begin(), path.end(), '.', '/');
-      throw CaseError(file, line, path, "unknown subsection", last_component(path));
-    }
-    if (msg.find("Invalid format of 'set'") != std::string::npos) {
-      const std::string name = trim(raw.substr(std::min<std::size_t>(3, raw.size())));
-      throw CaseError(file, line, join(here, name), "missing '=' and value", "");
-    }
-    if (msg.find("no subsection to leave") != std::string::npos)
-      throw CaseError(file, line, "end", "'end' without an open subsection", raw);
-    if (msg.find("Invalid content after 'end'") != std::string::npos)
-      throw CaseError(file, line, here, "unexpected text after 'end'", raw);
-    if (msg.find("unequal numbers of 'subsection' and 'end'") != std::string::npos) {
-      const std::string open = subsection_at(entries_, text, n_lines_ + 1);
-      throw CaseError(file, n_lines_, open.empty() ? "end" : open,
-                      "subsection not closed by 'end' before the end of the file",
-                      last_component(open));
-    }
-    if (msg.find("could not be parsed") != std::string::npos)
-      throw CaseError(file, line, here.empty() ? "-" : here,
-                      "cannot parse line (expected subsection, set or end)", raw);
-    throw CaseError(file, line, here.empty() ? "-" : here,
-                    "rejected by the parameter parser: " +
-                        trim(std::regex_replace(msg, std::regex("\\s+"), " ")),
-                    raw);
+    throw grammar_error(e, entries_, text, file, buffer.lines, n_lines_);
   }
 }
 
@@ -292,7 +300,9 @@ namespace {
 /// Reads the parsed values into the bound fields.
 class Reading : public Entries {
  public:
-  Reading(dealii::ParameterHandler& prm, const ParameterFile& file) : prm_(prm), file_(file) {}
+  Reading(dealii::ParameterHandler& prm, const ParameterFile& file)
+      : prm_(prm)
+      , file_(file) {}
 
  protected:
   void visit(const Info& info, const Field& field) override {
@@ -312,7 +322,8 @@ class Reading : public Entries {
 /// Writes "path/name=value" of the entries a model reads.
 class Values : public Entries {
  public:
-  explicit Values(Model m) : model_(m) {}
+  explicit Values(Model m)
+      : model_(m) {}
   std::ostringstream out;
 
  protected:

@@ -182,7 +182,8 @@ std::string QuantityPattern::explain(const std::string& value) const {
       range = std::string(min_inclusive_ ? ">= " : "> ") + fmt(min_);
     else
       range = "between " + fmt(min_) + " and " + fmt(max_);
-    return "out of range: must be " + range + (dim_ == Dim::none ? "" : " " + default_unit_of(dim_));
+    return "out of range: must be " + range +
+           (dim_ == Dim::none ? "" : " " + default_unit_of(dim_));
   }
   return "";
 }

@@ -18,14 +18,6 @@ using Dim = QuantityPattern::Dimension;
 namespace P = dealii::Patterns;
 constexpr double inf = std::numeric_limits<double>::max();
 
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r\n");
-  if (b == std::string::npos)
-    return "";
-  const auto e = s.find_last_not_of(" \t\r\n");
-  return s.substr(b, e - b + 1);
-}
-
 /// Comma-separated items of a list entry.
 std::vector<std::string> items(const std::string& v) {
   std::vector<std::string> out;
@@ -94,8 +86,8 @@ void geometry(Entries& e, dpd::PeelConfig& p) {
 void fibres(Entries& e, dpd::FibreConfig& f) {
   using L = dpd::FibreConfig::Layout;
   e.section("material");
-  e.selection<L>("fibres", f.layout, {{"two_fibre", L::two_fibre}, {"none", L::none}},
-                 "two_fibre", "two_fibre | none");
+  e.selection<L>("fibres", f.layout, {{"two_fibre", L::two_fibre}, {"none", L::none}}, "two_fibre",
+                 "two_fibre | none");
   e.quantity("alpha", f.alpha_deg, QuantityPattern(Dim::angle, 0, 90), "30 deg",
              "fibre angle from the pulling direction (y)");
   e.quantity("k1", f.diagonal.k1, QuantityPattern(Dim::pressure, 0, inf), "996.6 kPa", "fibre k1");

@@ -33,26 +33,26 @@ enum class Protocol {
 
 /// Continuum references (subsection "continuum").
 struct ContinuumConfig {
-  int thick_wall_points{};       ///< quadrature points through the wall (thick wall)
-  int fe_refinement{};           ///< global refinements of the FE mesh
-  int fe_degree{};               ///< FE polynomial degree
-  double fe_bulk_ratio{};        ///< K / mu of the volumetric penalty (>= 1000)
-  int fe_n_axial_cells{};        ///< FE cells along the tube axis / sheet side
-  int fe_n_radial_cells{};       ///< FE cells through the thickness
+  int thick_wall_points{};          ///< quadrature points through the wall (thick wall)
+  int fe_refinement{};              ///< global refinements of the FE mesh
+  int fe_degree{};                  ///< FE polynomial degree
+  double fe_bulk_ratio{};           ///< K / mu of the volumetric penalty (>= 1000)
+  int fe_n_axial_cells{};           ///< FE cells along the tube axis / sheet side
+  int fe_n_radial_cells{};          ///< FE cells through the thickness
   int fe_n_circumferential_cells{}; ///< FE cells around the (quarter or full) tube
 };
 
 /// Load path (subsection "loading").
 struct LoadingConfig {
   Protocol protocol{};
-  bool pressure_in_mmHg{};         ///< the case gave pressures in mmHg (output column P_mmHg)
-  double max_load{};               ///< kPa (pressure) or mN (forces), already converted to kPa
-  std::string max_load_unit;       ///< the unit written after the max load ("": none)
-  int n_steps{};                   ///< load steps after the initial unloaded state
-  double fixed_pressure_kPa{};     ///< axial_force protocol: pressure held during the ramp
-  std::string fixed_pressure_unit; ///< the unit written after the fixed pressure ("": none)
-  double axial_stretch{};          ///< > 0: prescribed λz during the pressure ramp; 0: open ends
-  int n_preload_steps{};           ///< steps ramping λz or the fixed pressure (not reported)
+  bool pressure_in_mmHg{};          ///< the case gave pressures in mmHg (output column P_mmHg)
+  double max_load{};                ///< kPa (pressure) or mN (forces), already converted to kPa
+  std::string max_load_unit;        ///< the unit written after the max load ("": none)
+  int n_steps{};                    ///< load steps after the initial unloaded state
+  double fixed_pressure_kPa{};      ///< axial_force protocol: pressure held during the ramp
+  std::string fixed_pressure_unit;  ///< the unit written after the fixed pressure ("": none)
+  double axial_stretch{};           ///< > 0: prescribed λz during the pressure ramp; 0: open ends
+  int n_preload_steps{};            ///< steps ramping λz or the fixed pressure (not reported)
   bool closed_vessel_axial_force{}; ///< report f = f_open − π r_in² P
 };
 

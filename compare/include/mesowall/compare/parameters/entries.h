@@ -83,7 +83,8 @@ class Entries {
             const std::string& doc);
   /// One of named options, stored as an enum (or any copyable value).
   template <class E>
-  void selection(const std::string& name, E& x, const std::vector<std::pair<std::string, E>>& options,
+  void selection(const std::string& name, E& x,
+                 const std::vector<std::pair<std::string, E>>& options,
                  const std::string& default_value, const std::string& doc);
   /// Any other entry: its pattern and its own field access.
   void entry(const std::string& name, std::shared_ptr<const dealii::Patterns::PatternBase> pattern,
@@ -96,6 +97,11 @@ class Entries {
   std::string path_;
   ModelSet readers_ = every_model;
 };
+
+/// The text without leading and trailing blanks.
+std::string trim(const std::string& s);
+/// 17 significant digits: equal text, equal double.
+std::string full_precision(double x);
 
 /// "a|b|c" of the option names.
 std::string selection_names(const std::vector<std::string>& names);

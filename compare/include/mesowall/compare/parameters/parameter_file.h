@@ -15,6 +15,8 @@
 
 namespace mesowall::compare::parameters {
 
+struct Mismatch;
+
 /// The entries of a schema walked over a scratch object (e.g. `[](Entries& e) { Case c;
 /// entries_of(e, c); }`) or bound to a target.
 using Schema = std::function<void(Entries&)>;
@@ -53,6 +55,8 @@ class ParameterFile {
     int line = 0;
     std::string value;
   };
+  /// Declares the entries with a pattern that reports a mismatch and a line-recording action.
+  void declare(const std::shared_ptr<Mismatch>& mismatch);
   std::vector<Entries::Info> entries_;
   mutable dealii::ParameterHandler prm_;
   std::map<std::string, Where> set_;
