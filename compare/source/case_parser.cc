@@ -288,10 +288,12 @@ const std::vector<EntryDef>& entry_table() {
       {"dpd", "matrix bending stiffness", "0", Q(Dim::energy, 0, inf, true),
        "stabilising hinge bending D of the matrix surface (mN*mm, not in the paper; 0: term "
        "absent; docs/dpd-engine.md)"},
-      {"dpd", "matrix curvature difference stiffness", "0", Q(Dim::energy, 0, inf, true),
+      {"dpd", "matrix curvature difference stiffness", "default",
+       Q(Dim::energy, 0, inf, true, "default"),
        "stabiliser D against wrinkling of the matrix surface that leaves homogeneous states "
-       "untouched (mN*mm, not in the paper; 0: term absent; docs/dpd-engine.md)"},
-      {"dpd", "fibre end rows", "end planes", S("end planes|lattice|cut"),
+       "untouched (mN*mm, not in the paper; 0: term absent; default: 250 mu0 H l0^2 with fibres; "
+       "docs/dpd-engine.md)"},
+      {"dpd", "fibre end rows", "cut", S("end planes|lattice|cut"),
        "tube: first and last fibre rows moved onto the end planes, kept at their lattice "
        "positions inside the tube, or kept there with every fibre continued to the end plane "
        "(cut; docs/meshes.md)"},
@@ -305,7 +307,8 @@ const std::vector<EntryDef>& entry_table() {
        "quadrature points through the wall (thick-wall reference)"},
       {"continuum", "fe refinement", "0", I(0, 6), "global refinements of the FE mesh"},
       {"continuum", "fe degree", "2", I(1, 4), "FE polynomial degree"},
-      {"continuum", "fe bulk ratio", "1000", Q(Dim::none, 1, inf), "K / mu0 (SPEC §2: >= 1000)"},
+      {"continuum", "fe bulk ratio", "100000", Q(Dim::none, 1, inf),
+       "K / mu0 (SPEC §2: >= 1000; the default makes the volumetric error negligible)"},
       {"continuum", "fe axial cells", "1", I(1, 1000), "coarse FE cells along the axis / y"},
       {"continuum", "fe radial cells", "2", I(1, 1000), "coarse FE cells through the thickness"},
       {"continuum", "fe circumferential cells", "16", I(1, 10000),
@@ -613,8 +616,10 @@ Case to_case(dealii::ParameterHandler& prm, const Locations& loc, const std::str
   c.dpd.l_max_ratio = qty("dpd", "l_max ratio", Dim::none);
   c.dpd.pow_exponent = qty("dpd", "pow exponent", Dim::none);
   c.dpd.bending_stiffness = qty("dpd", "matrix bending stiffness", Dim::energy);
-  c.dpd.curvature_difference_stiffness =
-      qty("dpd", "matrix curvature difference stiffness", Dim::energy);
+  {
+    const std::string v = get("dpd", "matrix curvature difference stiffness");
+    c.dpd.curvature_difference_stiffness = v == "default" ? -1.0 : parse_quantity(v, Dim::energy);
+  }
   {
     const std::string v = get("dpd", "k_mf");
     c.dpd.k_mf = v == "default" ? -1.0 : parse_quantity(v, Dim::stiffness);

@@ -10,6 +10,7 @@
 #include "mesowall/compare/peel_case.h"
 #include "mesowall/compare/report.h"
 #include "mesowall/compare/runner.h"
+#include "mesowall/compare/sweep.h"
 
 #include <algorithm>
 #include <chrono>
@@ -394,7 +395,7 @@ std::string default_cases_dir() {
 }
 
 std::string usage() {
-  return R"(usage: mesowall <command> [options]
+  return std::string(R"(usage: mesowall <command> [options]
 
 commands:
   run CASE.prm [--model M[,M...]] [--out DIR]
@@ -415,13 +416,13 @@ commands:
   calibrate CASE.prm [--out DIR] [--write-case FILE.prm]
       fit k_a and l_max/l0 of a wlc_pow case to the GOH membrane (Cauchy-Born, no particle
       run); DIR/<case>/calibration.csv and optionally a calibrated copy of the case file
-  template
+)") + sweep_usage() + std::string(R"(  template
       print a case file with every entry at its default
   --help
       this text
 
 exit codes: 0 success, 1 a case file or a model failed, 2 bad arguments
-)";
+)") + "";
 }
 
 int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
@@ -448,6 +449,8 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
                              out, err);
     if (cmd == "calibrate")
       return cmd_calibrate(parse_args(args, 1, {"--out", "--write-case"}), out);
+    if (cmd == "sweep")
+      return sweep_command(args, out, err);
     if (cmd == "template") {
       if (args.size() != 1)
         throw UsageError("template takes no arguments");

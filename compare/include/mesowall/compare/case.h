@@ -56,14 +56,15 @@ struct CaseDpd {
   double l0 = 1.485;         ///< requested matrix edge length (mm)
   double fibre_l0 = 0.0;     ///< requested fibre diamond side (mm); <= 0: from the matrix l0
   /// tube: fibre end rows on the end planes (default) or at their lattice positions
-  dpd::FibreConfig::EndRows fibre_end_rows = dpd::FibreConfig::EndRows::on_end_planes;
+  dpd::FibreConfig::EndRows fibre_end_rows = dpd::FibreConfig::EndRows::cut;
   int refinement = 0;        ///< each level halves l0
   double k_a = -1.0;         ///< kPa; negative: default k_a = mu0 (SPEC §3)
   double l_max_ratio = 5.0;  ///< l_max / l0 (wlc_pow)
   double pow_exponent = 2.0; ///< m of eq. 2.8 (wlc_pow)
   double k_mf = -1.0;        ///< mN/mm; negative: default 1e4 mu0 H
   double bending_stiffness = 0.0; ///< mN mm; stabilising matrix hinge bending (0: absent)
-  double curvature_difference_stiffness = 0.0; ///< mN mm; matrix wrinkling stabiliser (0: absent)
+  /// mN mm; matrix wrinkling stabiliser (0: absent; negative: sized from mu0, H and l0)
+  double curvature_difference_stiffness = -1.0;
   dpd::SolverConfig::Method method = dpd::SolverConfig::Method::newton;
   double force_tolerance = 1e-8;
   int max_iterations = 20000;
@@ -75,7 +76,7 @@ struct CaseContinuum {
   int thick_wall_points = 64;          ///< quadrature points through the wall (thick wall)
   int fe_refinement = 0;               ///< global refinements of the FE mesh
   int fe_degree = 2;                   ///< FE polynomial degree
-  double fe_bulk_ratio = 1000.0;       ///< K / mu of the volumetric penalty (SPEC §2: >= 1000)
+  double fe_bulk_ratio = 1e5;          ///< K / mu of the volumetric penalty (SPEC §2: >= 1000)
   int fe_n_axial_cells = 1;            ///< FE cells along the tube axis / sheet side
   int fe_n_radial_cells = 2;           ///< FE cells through the thickness
   int fe_n_circumferential_cells = 16; ///< FE cells around the (quarter or full) tube
