@@ -50,10 +50,7 @@ class Stream {
   std::uint64_t s_;
 };
 
-/// Largest fibre exponent k2 E^2 the loads are sized to reach ("the material's limit": beyond it
-/// the fibre stress grows by e^20 ~ 5e8 over its small-strain value; the DPD's exact exponential
-/// holds up to 300).
-constexpr double exponent_limit = 20.0;
+constexpr double exponent_limit = sweep_exponent_limit;
 
 std::string num(double v) {
   std::ostringstream s;

@@ -16,6 +16,11 @@
 
 namespace mesowall::compare {
 
+/// Largest fibre exponent k2 E^2 a drawn load reaches ("the material's limit"): the fibre stress
+/// is then e^5 ~ 150 times its small-strain value (the table-1 tube at 20 kPa is at 0.5); beyond,
+/// the stretch barely grows while the load grows exponentially.
+constexpr double sweep_exponent_limit = 5.0;
+
 /// What the sweep draws and how it runs.
 struct SweepOptions {
   int n_cases = 200;      ///< cases drawn; case k is the same for every n_cases > k (one stream)
