@@ -225,10 +225,14 @@ SweepSample draw_one(Stream& rng, int index) {
     });
   } else if (d.axial_condition == "fixed_stretch") {
     // the held stretch itself stays well inside the limits at P = 0 (halved towards 1 until so)
+    // (a stretch without a membrane equilibrium at P = 0 is halved as well)
     for (int k = 0; k < 20; ++k) {
-      const auto st = continuum::solve_tube_stretch(law, d.R, d.H, d.lambda_z, 0.0);
-      if (limit(st.lambda_theta, d.lambda_z) < 0.6)
-        break;
+      try {
+        const auto st = continuum::solve_tube_stretch(law, d.R, d.H, d.lambda_z, 0.0);
+        if (limit(st.lambda_theta, d.lambda_z) < 0.6)
+          break;
+      } catch (const std::exception&) {
+      }
       d.lambda_z = 1.0 + 0.5 * (d.lambda_z - 1.0);
     }
     max_load = size_load(scale, [&](double P) {
