@@ -5,7 +5,8 @@
 #include "mesowall/compare/sweep.h"
 
 #include "mesowall/compare/case_parser.h"
-#include "mesowall/compare/runner.h"
+#include "mesowall/compare/pipeline/case_run.h"
+#include "mesowall/compare/pipeline/scheduler.h"
 #include "mesowall/continuum/material/goh_material.h"
 #include "mesowall/continuum/membrane.h"
 
