@@ -19,7 +19,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
-#include <unistd.h>
+#include "case_text_support.h"
 
 using namespace mesowall;
 using namespace mesowall::compare;
@@ -27,39 +27,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
-/// The table-1 open tube (alpha = 30 deg, 520 particles, 4 steps to 8 kPa):
-/// DPD, GOH membrane, thick wall and Cauchy-Born membrane; no FE (MPI is not initialised here).
-const std::string kCheapTube = R"(set name = cli_tube
-set models = dpd, membrane, thickwall, cauchy_born
-subsection geometry
-  set kind = tube
-  set radius = 4.745 mm
-  set length = 15.4917 mm
-  set thickness = 0.43 mm
-end
-subsection material
-  set alpha = 30 deg
-end
-subsection dpd
-  set matrix model = neo_hookean
-  set l0 = 1.485 mm
-  set fibre l0 = 1.484 mm
-  set max iterations = 200
-end
-subsection loading
-  set max load = 8 kPa
-  set steps = 4
-end
-)";
+const std::string kCheapTube = test::cheap_tube_case("cli_tube", 8, 4);
 
 /// A fresh empty temporary folder.
-fs::path temp_dir(const std::string& tag) {
-  const fs::path p =
-      fs::temp_directory_path() / ("mesowall_test_cli_" + tag + "_" + std::to_string(::getpid()));
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p;
-}
+fs::path temp_dir(const std::string& tag) { return test::fresh_temp_dir("mesowall_test_cli", tag); }
 
 fs::path write_file(const fs::path& p, const std::string& text) {
   std::ofstream(p) << text;

@@ -15,7 +15,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-#include <unistd.h>
+#include "case_text_support.h"
 
 using namespace mesowall;
 using namespace mesowall::compare;
@@ -23,37 +23,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-/// The table-1 open tube at its coarse lattice, 3 load steps: cheap DPD plus the references.
-const std::string kTube = R"(set name = outputs_tube
-set models = dpd, membrane, thickwall, cauchy_born
-subsection geometry
-  set kind = tube
-  set radius = 4.745 mm
-  set length = 15.4917 mm
-  set thickness = 0.43 mm
-end
-subsection material
-  set alpha = 30 deg
-end
-subsection dpd
-  set matrix model = neo_hookean
-  set l0 = 1.485 mm
-  set fibre l0 = 1.484 mm
-  set max iterations = 200
-end
-subsection loading
-  set max load = 6 kPa
-  set steps = 3
-end
-)";
+const std::string kTube = test::cheap_tube_case("outputs_tube", 6, 3);
 
-fs::path temp_dir(const std::string& tag) {
-  const fs::path p = fs::temp_directory_path() /
-                     ("mesowall_test_outputs_" + tag + "_" + std::to_string(::getpid()));
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p;
-}
+fs::path temp_dir(const std::string& tag) { return test::fresh_temp_dir("mesowall_test_outputs", tag); }
 
 std::string read(const fs::path& p) {
   std::ifstream in(p);
