@@ -5,6 +5,7 @@
 #include "mesowall/compare/app/cli.h"
 
 #include "mesowall/compare/case_parser.h"
+#include "mesowall/compare/peel_case.h"
 #include "mesowall/compare/pipeline/commands.h"
 
 #include <algorithm>
@@ -48,7 +49,7 @@ void parse_models(const std::vector<std::string>& a, std::size_t& i, const std::
 }
 
 CommandOptions parse_args(const std::vector<std::string>& a, std::size_t first,
-                const std::vector<std::string>& allowed) {
+                          const std::vector<std::string>& allowed) {
   CommandOptions r;
   auto allow = [&](const std::string& o) {
     if (std::find(allowed.begin(), allowed.end(), o) == allowed.end())
@@ -122,8 +123,8 @@ commands:
   calibrate CASE.prm [--out DIR] [--write-case FILE.prm]
       fit k_a and l_max/l0 of a wlc_pow case to the GOH membrane (Cauchy-Born, no particle
       run); DIR/<case>/calibration.csv and optionally a calibrated copy of the case file
-  template
-      print a case file with every entry at its default
+  template [peel]
+      print a case file (tube or sheet; peel: a peel case) with every entry at its default
   --help
       this text
 
@@ -152,14 +153,14 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
                                         "--levels", "--update-readme"}),
                             out, err);
     if (cmd == "convergence")
-      return convergence_command(
-          parse_args(args, 1, {"--model", "--levels", "--out", "--threads"}), out, err);
+      return convergence_command(parse_args(args, 1, {"--model", "--levels", "--out", "--threads"}),
+                                 out, err);
     if (cmd == "calibrate")
       return calibrate_command(parse_args(args, 1, {"--out", "--write-case"}), out);
     if (cmd == "template") {
-      if (args.size() != 1)
-        throw UsageError("template takes no arguments");
-      out << case_template();
+      if (args.size() > 2 || (args.size() == 2 && args[1] != "peel"))
+        throw UsageError("template takes no argument, or 'peel'");
+      out << (args.size() == 2 ? peel_case_template() : case_template());
       return 0;
     }
     throw UsageError("unknown command '" + cmd + "'");

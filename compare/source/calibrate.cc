@@ -47,15 +47,15 @@ std::vector<double> residuals(const Case& c, const Table& goh, const Table& cb) 
 
 Case with_parameters(const Case& c, double k_a, double l_max_ratio) {
   Case out = c;
-  out.dpd.k_a = k_a;
-  out.dpd.l_max_ratio = l_max_ratio;
+  out.matrix.k_a = k_a;
+  out.matrix.l_max_ratio = l_max_ratio;
   return out;
 }
 
 } // namespace
 
 CalibrationResult calibrate(const Case& c, const CalibrationOptions& options) {
-  if (c.dpd.matrix_model != dpd::MatrixConfig::Model::wlc_pow)
+  if (c.matrix.model != dpd::MatrixConfig::Model::wlc_pow)
     throw std::invalid_argument("calibrate: case '" + c.name +
                                 "' does not use the wlc_pow matrix (nothing to calibrate)");
   const auto t0 = std::chrono::steady_clock::now();
@@ -67,20 +67,20 @@ CalibrationResult calibrate(const Case& c, const CalibrationOptions& options) {
 
 CalibrationResult calibrate_to(const Case& c, const Table& target,
                                const CalibrationOptions& options) {
-  if (c.dpd.matrix_model != dpd::MatrixConfig::Model::wlc_pow)
+  if (c.matrix.model != dpd::MatrixConfig::Model::wlc_pow)
     throw std::invalid_argument("calibrate: case '" + c.name +
                                 "' does not use the wlc_pow matrix (nothing to calibrate)");
   const auto t0 = std::chrono::steady_clock::now();
   CalibrationResult res;
-  res.k_a_initial = c.dpd.k_a < 0.0 ? c.material.mu0 : c.dpd.k_a;
-  res.l_max_ratio_initial = c.dpd.l_max_ratio;
+  res.k_a_initial = c.matrix.k_a < 0.0 ? c.matrix.mu0 : c.matrix.k_a;
+  res.l_max_ratio_initial = c.matrix.l_max_ratio;
   res.goh = target;
   if (target.rows.size() != c.loads().size())
     throw std::invalid_argument("calibrate: case '" + c.name + "': target has " +
                                 std::to_string(target.rows.size()) + " rows, the load path " +
                                 std::to_string(c.loads().size()) + " loads");
 
-  const double ka_hi = options.k_a_max > 0.0 ? options.k_a_max : 20.0 * c.material.mu0;
+  const double ka_hi = options.k_a_max > 0.0 ? options.k_a_max : 20.0 * c.matrix.mu0;
   const std::vector<double> lo{options.k_a_min, options.l_max_ratio_min};
   const std::vector<double> hi{ka_hi, options.l_max_ratio_max};
 
@@ -211,14 +211,14 @@ std::vector<ErrorBudgetRow> error_budget(const Case& c, const Table* dpd,
                                          const Table* goh) {
   const Table cb = cauchy_born ? *cauchy_born : contract_table(c, Model::cauchy_born);
   const Table ref = goh ? *goh : contract_table(c, Model::membrane);
-  const bool wlc = c.dpd.matrix_model == dpd::MatrixConfig::Model::wlc_pow;
+  const bool wlc = c.matrix.model == dpd::MatrixConfig::Model::wlc_pow;
   const double nan = std::numeric_limits<double>::quiet_NaN();
   std::vector<ErrorBudgetRow> out;
   for (const auto& [q, by_range] : compared_quantities(c)) {
     ErrorBudgetRow r;
     r.parameters = parameters;
-    r.k_a = wlc ? (c.dpd.k_a < 0.0 ? c.material.mu0 : c.dpd.k_a) : 0.0;
-    r.l_max_ratio = wlc ? c.dpd.l_max_ratio : 0.0;
+    r.k_a = wlc ? (c.matrix.k_a < 0.0 ? c.matrix.mu0 : c.matrix.k_a) : 0.0;
+    r.l_max_ratio = wlc ? c.matrix.l_max_ratio : 0.0;
     r.quantity = q;
     r.by_range = by_range;
     const bool have_dpd = dpd && !dpd->rows.empty();
@@ -235,7 +235,7 @@ std::vector<ErrorBudgetRow> error_budget_paper_and_calibrated(const Case& c, con
                                                               const CalibrationResult* cal) {
   const Table goh = contract_table(c, Model::membrane);
   auto out = error_budget(c, dpd_paper, "paper", nullptr, &goh);
-  if (c.dpd.matrix_model != dpd::MatrixConfig::Model::wlc_pow)
+  if (c.matrix.model != dpd::MatrixConfig::Model::wlc_pow)
     return out;
   CalibrationResult own;
   if (!cal) {

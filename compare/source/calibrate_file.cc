@@ -49,8 +49,8 @@ std::string format(double v) {
 Case calibrated_case(const Case& c, const CalibrationResult& r) {
   Case out = c;
   out.name = c.name + "_calibrated";
-  out.dpd.k_a = r.k_a;
-  out.dpd.l_max_ratio = r.l_max_ratio;
+  out.matrix.k_a = r.k_a;
+  out.matrix.l_max_ratio = r.l_max_ratio;
   out.description = c.description + " [calibrated: k_a = " + format(r.k_a) +
                     " kPa, l_max/l0 = " + format(r.l_max_ratio) + "]";
   return out;

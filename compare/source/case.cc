@@ -3,6 +3,8 @@
 
 #include "mesowall/compare/case.h"
 
+#include "mesowall/compare/parameters/case_parameters.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -32,6 +34,10 @@ Model model_from_string(const std::string& name) {
       return m;
   throw std::invalid_argument("unknown model '" + name +
                               "' (expected dpd, membrane, thickwall, fe or cauchy_born)");
+}
+
+Case::Case() {
+  parameters::apply_defaults([this](parameters::Entries& e) { parameters::entries_of(e, *this); });
 }
 
 std::string Case::load_column() const {
@@ -67,35 +73,10 @@ int Case::n_preload_steps() const {
 dpd::SceneConfig Case::to_scene_config() const {
   dpd::SceneConfig s;
   s.name = name;
-  s.geometry.kind = geometry.kind;
-  s.geometry.radius = geometry.radius;
-  s.geometry.length = geometry.length;
-  s.geometry.width = geometry.width;
-  s.geometry.thickness = geometry.thickness;
-  s.geometry.l0 = dpd.l0;
-  s.geometry.refinement = dpd.refinement;
-
-  s.matrix.model = dpd.matrix_model;
-  s.matrix.mu0 = material.mu0;
-  s.matrix.k_a = dpd.k_a;
-  s.matrix.l_max_ratio = dpd.l_max_ratio;
-  s.matrix.pow_exponent = dpd.pow_exponent;
-  s.matrix.bending_stiffness = dpd.bending_stiffness;
-  s.matrix.curvature_difference_stiffness = dpd.curvature_difference_stiffness;
-
-  s.fibres.layout = material.layout;
-  s.fibres.alpha_deg = material.alpha_deg;
-  s.fibres.l0 = dpd.fibre_l0;
-  s.fibres.end_rows = dpd.fibre_end_rows;
-  s.fibres.diagonal = material.diagonal;
-  s.fibres.circumferential = material.circumferential;
-  s.fibres.axial = material.axial;
-  s.fibres.k_mf = dpd.k_mf;
-
-  s.solver.method = dpd.method;
-  s.solver.force_tolerance = dpd.force_tolerance;
-  s.solver.max_iterations = dpd.max_iterations;
-  s.solver.n_threads = dpd.n_threads;
+  s.geometry = geometry;
+  s.matrix = matrix;
+  s.fibres = fibres;
+  s.solver = solver;
 
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const int np = n_preload_steps();
@@ -132,33 +113,33 @@ dpd::SceneConfig Case::to_scene_config() const {
 }
 
 continuum::GohParameters Case::goh_parameters() const {
-  const double a = material.alpha_deg * M_PI / 180.0;
+  const double a = fibres.alpha_deg * M_PI / 180.0;
   const bool tube = is_tube();
   continuum::GohParameters g;
-  g.mu = material.mu0;
+  g.mu = matrix.mu0;
   g.tension_only = true;
-  g.bulk_modulus = continuum.fe_bulk_ratio * material.mu0;
+  g.bulk_modulus = continuum.fe_bulk_ratio * matrix.mu0;
   auto add = [&](const Eigen::Vector3d& dir, const dpd::FibreLaw& law) {
     continuum::FibreFamilyParameters f;
     f.a0 = dir.normalized();
     f.k1 = law.k1;
     f.k2 = law.k2;
-    f.kappa = material.kappa;
+    f.kappa = fibres.kappa;
     g.families.push_back(f);
   };
-  if (material.layout == dpd::FibreConfig::Layout::none)
+  if (fibres.layout == dpd::FibreConfig::Layout::none)
     return g;
   // Tube basis (e_r, e_θ, e_z), α from e_z; sheet (x, y, z), α from y.
   if (tube) {
-    add(Eigen::Vector3d(0.0, std::sin(a), std::cos(a)), material.diagonal);
-    add(Eigen::Vector3d(0.0, -std::sin(a), std::cos(a)), material.diagonal);
+    add(Eigen::Vector3d(0.0, std::sin(a), std::cos(a)), fibres.diagonal);
+    add(Eigen::Vector3d(0.0, -std::sin(a), std::cos(a)), fibres.diagonal);
   } else {
-    add(Eigen::Vector3d(std::sin(a), std::cos(a), 0.0), material.diagonal);
-    add(Eigen::Vector3d(-std::sin(a), std::cos(a), 0.0), material.diagonal);
+    add(Eigen::Vector3d(std::sin(a), std::cos(a), 0.0), fibres.diagonal);
+    add(Eigen::Vector3d(-std::sin(a), std::cos(a), 0.0), fibres.diagonal);
   }
-  if (material.layout == dpd::FibreConfig::Layout::four_fibre) {
-    add(tube ? Eigen::Vector3d(0, 1, 0) : Eigen::Vector3d(1, 0, 0), material.circumferential);
-    add(tube ? Eigen::Vector3d(0, 0, 1) : Eigen::Vector3d(0, 1, 0), material.axial);
+  if (fibres.layout == dpd::FibreConfig::Layout::four_fibre) {
+    add(tube ? Eigen::Vector3d(0, 1, 0) : Eigen::Vector3d(1, 0, 0), fibres.circumferential);
+    add(tube ? Eigen::Vector3d(0, 0, 1) : Eigen::Vector3d(0, 1, 0), fibres.axial);
   }
   return g;
 }

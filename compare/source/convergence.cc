@@ -250,7 +250,7 @@ namespace {
 /// The continuum limit the DPD converges to: Cauchy-Born membrane of its own lattice (wlc_pow),
 /// the GOH membrane (neo_hookean, whose Cauchy-Born limit it is exactly).
 Model dpd_reference(const Case& c) {
-  return c.dpd.matrix_model == dpd::MatrixConfig::Model::wlc_pow ? Model::cauchy_born
+  return c.matrix.model == dpd::MatrixConfig::Model::wlc_pow ? Model::cauchy_born
                                                                  : Model::membrane;
 }
 
@@ -262,7 +262,7 @@ Model fe_reference(const Case& c) {
 double estimated_matrix_particles(const Case& c) {
   const double area = c.is_tube() ? 2.0 * M_PI * c.geometry.radius * c.geometry.length
                                   : c.geometry.width * c.geometry.length;
-  const double l = c.dpd.l0 / std::ldexp(1.0, c.dpd.refinement);
+  const double l = c.geometry.l0 / std::ldexp(1.0, c.geometry.refinement);
   return area / (l * l * std::sqrt(3.0) / 2.0);
 }
 
@@ -294,12 +294,12 @@ StudyPlan plan_study(const Case& c, const StudyOptions& options) {
       v.models = {Model::dpd, dref};
       v.comparison.reference = to_string(dref);
       const double scale = k < shift ? std::ldexp(1.0, shift - k) : 1.0;
-      v.dpd.l0 = c.dpd.l0 * scale;
-      if (v.dpd.fibre_l0 > 0)
-        v.dpd.fibre_l0 = c.dpd.fibre_l0 * scale;
-      v.dpd.refinement = c.dpd.refinement + std::max(0, k - shift);
+      v.geometry.l0 = c.geometry.l0 * scale;
+      if (v.fibres.l0 > 0)
+        v.fibres.l0 = c.fibres.l0 * scale;
+      v.geometry.refinement = c.geometry.refinement + std::max(0, k - shift);
       StudyPlan::Entry e{"dpd_level", 0, static_cast<double>(k), k,
-                         v.dpd.l0 / std::ldexp(1.0, v.dpd.refinement)};
+                         v.geometry.l0 / std::ldexp(1.0, v.geometry.refinement)};
       plan.variants.push_back(v);
       plan.entries.push_back(e);
     }
@@ -308,9 +308,9 @@ StudyPlan plan_study(const Case& c, const StudyOptions& options) {
       v.name = c.name + "-dpd-tol" + tol_label(tol);
       v.models = {Model::dpd, dref};
       v.comparison.reference = to_string(dref);
-      v.dpd.force_tolerance = tol;
+      v.solver.force_tolerance = tol;
       plan.variants.push_back(v);
-      plan.entries.push_back({"dpd_tol", 0, tol, 0, c.dpd.l0 / std::ldexp(1.0, c.dpd.refinement)});
+      plan.entries.push_back({"dpd_tol", 0, tol, 0, c.geometry.l0 / std::ldexp(1.0, c.geometry.refinement)});
     }
   }
   if (options.fe)

@@ -16,6 +16,7 @@
 #include <cmath>
 #include <iostream>
 #include <stdexcept>
+#include <string>
 
 namespace mesowall::dpd {
 
@@ -91,6 +92,9 @@ Scene build_scene(const SceneConfig& config) {
 }
 
 Scene build_scene(const SceneConfig& config, WallMesh wall_mesh) {
+  if (config.fibres.kappa != 0.0 && config.fibres.layout != FibreConfig::Layout::none)
+    throw std::invalid_argument("build_scene: the fibre lattice has no dispersion (kappa = 0 "
+                                "only, got " + std::to_string(config.fibres.kappa) + ")");
   Scene scene;
   scene.config = config;
   const bool tube = config.geometry.kind == GeometryConfig::Kind::tube;

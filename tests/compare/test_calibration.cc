@@ -29,10 +29,10 @@ Case tube_case(double alpha_deg) {
   c.geometry.radius = 4.745;
   c.geometry.length = 15.4917;
   c.geometry.thickness = 0.43;
-  c.material.alpha_deg = alpha_deg;
-  c.dpd.matrix_model = dpd::MatrixConfig::Model::wlc_pow;
-  c.dpd.l0 = 1.485;
-  c.dpd.fibre_l0 = 1.484;
+  c.fibres.alpha_deg = alpha_deg;
+  c.matrix.model = dpd::MatrixConfig::Model::wlc_pow;
+  c.geometry.l0 = 1.485;
+  c.fibres.l0 = 1.484;
   c.loading.protocol = Protocol::pressure;
   c.loading.max_load = 20.0;
   c.loading.n_steps = 10;
@@ -91,8 +91,8 @@ TEST(Calibration, RecoversKnownParametersFromACauchyBornTarget) {
   // the case's load path (0-20 kPa, λθ and λz). The fit starts from the case's (7.64, 5).
   Case c = tube_case(30.0);
   Case truth = c;
-  truth.dpd.k_a = 25.0;
-  truth.dpd.l_max_ratio = 2.5;
+  truth.matrix.k_a = 25.0;
+  truth.matrix.l_max_ratio = 2.5;
   const Table target = case_membrane_table(truth, CauchyBornMembrane(truth));
   // The target differs from the start by much more than the tolerance below.
   const Table start = case_membrane_table(c, CauchyBornMembrane(c));
@@ -142,8 +142,8 @@ TEST(Calibration, FitToTheGohMembraneItsCaseFileAndErrorBudget) {
   Case from_file = parse_case_file(src.string());
   write_calibrated_case_file(from_file, r, (dir / "calibrated.prm").string());
   const Case back = parse_case_file((dir / "calibrated.prm").string());
-  EXPECT_NEAR(back.dpd.k_a, r.k_a, 1e-6 * std::max(1.0, r.k_a));
-  EXPECT_NEAR(back.dpd.l_max_ratio, r.l_max_ratio, 1e-6 * r.l_max_ratio);
+  EXPECT_NEAR(back.matrix.k_a, r.k_a, 1e-6 * std::max(1.0, r.k_a));
+  EXPECT_NEAR(back.matrix.l_max_ratio, r.l_max_ratio, 1e-6 * r.l_max_ratio);
   EXPECT_EQ(back.name, from_file.name);
   EXPECT_EQ(back.loading.n_steps, from_file.loading.n_steps);
   fs::remove_all(dir);
@@ -169,8 +169,8 @@ TEST(Calibration, FitToTheGohMembraneItsCaseFileAndErrorBudget) {
 
 TEST(ErrorBudget, NeoHookeanHasNoModelFormErrorAndTheTermsAdd) {
   Case c = tube_case(40.0);
-  c.dpd.matrix_model = dpd::MatrixConfig::Model::neo_hookean;
-  c.dpd.fibre_l0 = 1.440;
+  c.matrix.model = dpd::MatrixConfig::Model::neo_hookean;
+  c.fibres.l0 = 1.440;
   // A stand-in "DPD" table: the GOH membrane with λθ scaled by 1.01 (a known 1 % discretization
   // error against a Cauchy-Born membrane that equals the GOH membrane).
   const auto none = error_budget(c, nullptr);

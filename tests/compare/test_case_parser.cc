@@ -2,9 +2,12 @@
 /// the line and the entry in the message; unit conversions (mmHg -> kPa, um -> mm).
 
 #include "mesowall/compare/case_parser.h"
+#include "mesowall/compare/pipeline/cache_key.h"
+#include "mesowall/dpd/scene_builder.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -102,10 +105,10 @@ TEST(CaseParser, MatrixStabiliserStiffnessesAreEnergiesDefaultingToAbsent) {
     double (*in_scene)(const Case&);
   };
   const std::vector<Entry> entries = {
-      {"matrix bending stiffness", [](const Case& c) { return c.dpd.bending_stiffness; },
+      {"matrix bending stiffness", [](const Case& c) { return c.matrix.bending_stiffness; },
        [](const Case& c) { return c.to_scene_config().matrix.bending_stiffness; }},
       {"matrix curvature difference stiffness",
-       [](const Case& c) { return c.dpd.curvature_difference_stiffness; },
+       [](const Case& c) { return c.matrix.curvature_difference_stiffness; },
        [](const Case& c) { return c.to_scene_config().matrix.curvature_difference_stiffness; }}};
   const Case c0 = parse_case_string(kMinimalTube, "small.prm");
   for (const Entry& e : entries) {
@@ -130,7 +133,7 @@ TEST(CaseParser, MatrixStabiliserStiffnessesAreEnergiesDefaultingToAbsent) {
 TEST(CaseParser, AngleInRadiansConvertsToDegrees) {
   const Case c =
       parse_case_string(with(kMinimalTube, "set alpha = 30 deg", "set alpha = 0.5 rad"), "x.prm");
-  EXPECT_NEAR(c.material.alpha_deg, 28.64788975654116, 1e-10);
+  EXPECT_NEAR(c.fibres.alpha_deg, 28.64788975654116, 1e-10);
 }
 
 TEST(CaseParser, UnknownEntryNamesFileLineEntry) {
@@ -188,6 +191,17 @@ TEST(CaseParser, NotANumberAndBadSelectionAreRejected) {
   expect_message(e, 3, "geometry/kind", "cone");
 }
 
+TEST(CaseParser, LinearSolverIsReadAndAnUnknownOneNamesItsLine) {
+  const std::string dpd_block = "subsection dpd\n  set linear solver = cholmod\nend\n";
+  const Case c = parse_case_string(kMinimalTube + dpd_block, "small.prm");
+  EXPECT_EQ(c.solver.linear_solver, dpd::SolverConfig::LinearSolver::cholmod);
+  EXPECT_EQ(c.to_scene_config().solver.linear_solver, dpd::SolverConfig::LinearSolver::cholmod);
+  EXPECT_EQ(parse_case_string(kMinimalTube, "small.prm").solver.linear_solver,
+            dpd::SolverConfig::LinearSolver::umfpack);
+  auto e = expect_error(kMinimalTube + "subsection dpd\n  set linear solver = pardiso\nend\n");
+  expect_message(e, 14, "dpd/linear solver", "pardiso");
+}
+
 TEST(CaseParser, DuplicateEntryAndUnbalancedSubsectionsAreRejected) {
   auto e = expect_error(with(kMinimalTube, "  set radius = 4.745 mm",
                              "  set radius = 4.745 mm\n  set radius = 5 mm"));
@@ -222,7 +236,7 @@ TEST(CaseFiles, EveryCaseInCasesParses) {
   const fs::path dir = cases_dir();
   int n = 0;
   for (const auto& f : fs::directory_iterator(dir)) {
-    if (f.path().extension() != ".prm" || f.path().filename().string().rfind("peel_", 0) == 0)
+    if (f.path().extension() != ".prm" || case_file_kind(f.path().string()) == CaseKind::peel)
       continue;
     SCOPED_TRACE(f.path().string());
     const Case c = parse_case_file(f.path().string());
@@ -237,9 +251,9 @@ TEST(CaseFiles, EveryCaseInCasesParses) {
 TEST(CaseFiles, CarotidCasesMatchTableThree) {
   const Case c = parse_case_file((cases_dir() / "carotid_fl_p100.prm").string());
   EXPECT_NEAR(c.geometry.radius + c.geometry.thickness / 2, 0.447 / 2, 1e-12);
-  EXPECT_DOUBLE_EQ(c.dpd.l0, 0.04277);
-  EXPECT_DOUBLE_EQ(c.dpd.k_a, 0.0);
-  EXPECT_DOUBLE_EQ(c.dpd.l_max_ratio, 2.0);
+  EXPECT_DOUBLE_EQ(c.geometry.l0, 0.04277);
+  EXPECT_DOUBLE_EQ(c.matrix.k_a, 0.0);
+  EXPECT_DOUBLE_EQ(c.matrix.l_max_ratio, 2.0);
   EXPECT_NEAR(c.loading.fixed_pressure_kPa, 100 * 0.133322, 1e-12);
   EXPECT_EQ(c.load_column(), "F_mN");
   EXPECT_TRUE(c.loading.closed_vessel_axial_force);
@@ -247,4 +261,138 @@ TEST(CaseFiles, CarotidCasesMatchTableThree) {
   ASSERT_EQ(g.families.size(), 4u);
   EXPECT_NEAR(g.families[2].a0.dot(Eigen::Vector3d(0, 1, 0)), 1.0, 1e-15);
   EXPECT_NEAR(g.families[0].a0.z(), std::cos(M_PI / 6), 1e-15);
+}
+
+// ---- what a model cannot run is refused before anything runs ----
+
+TEST(CaseRefusals, DpdRefusesFibreDispersionTheContinuumModelsAcceptIt) {
+  const std::string t =
+      with(kMinimalTube, "  set alpha = 30 deg", "  set alpha = 30 deg\n  set kappa = 0.1");
+  const auto e = expect_error(t);
+  expect_message(e, 9, "material/kappa", "0.1");
+  EXPECT_NE(std::string(e.what()).find("dispersion"), std::string::npos) << e.what();
+  // without the dpd model the case runs, and the continuum side gets the dispersion
+  const Case c = parse_case_string(
+      with(t, "set name = small", "set name = small\nset models = membrane"), "small.prm");
+  for (const auto& f : c.goh_parameters().families)
+    EXPECT_DOUBLE_EQ(f.kappa, 0.1);
+  // and the particle scene refuses it too (a model run with --model dpd)
+  EXPECT_THROW(dpd::build_scene(c.to_scene_config()), std::invalid_argument);
+}
+
+TEST(CaseRefusals, DpdRefusesAFibreAngleItsLatticeCannotBuild) {
+  for (const std::string v : {"0 deg", "90 deg"}) {
+    const auto e = expect_error(with(kMinimalTube, "set alpha = 30 deg", "set alpha = " + v));
+    expect_message(e, 8, "material/alpha", v);
+  }
+  // the membrane alone takes fibres along the axis
+  const Case c =
+      parse_case_string(with(with(kMinimalTube, "set alpha = 30 deg", "set alpha = 0 deg"),
+                             "set name = small", "set name = small\nset models = membrane"),
+                        "small.prm");
+  EXPECT_EQ(c.fibres.alpha_deg, 0.0);
+}
+
+TEST(CaseRefusals, TooFewParticlesAroundATubeNamesTheMeshSize) {
+  // 2 pi 0.5 / 0.6 = 5.2 -> 5 particles around (< min_particles_around = 6)
+  std::string t = with(kMinimalTube, "set radius = 4.745 mm", "set radius = 0.5 mm");
+  t = with(t, "set thickness = 0.43 mm", "set thickness = 0.1 mm");
+  t += "subsection dpd\n  set l0 = 0.6 mm\nend\n";
+  const auto e = expect_error(t);
+  expect_message(e, 14, "dpd/l0", "0.6 mm");
+  EXPECT_NE(std::string(e.what()).find("5 particles around"), std::string::npos) << e.what();
+  // one refinement level doubles them: 10 around
+  const Case c = parse_case_string(
+      with(t, "  set l0 = 0.6 mm", "  set l0 = 0.6 mm\n  set refinement = 1"), "small.prm");
+  EXPECT_EQ(c.geometry.refinement, 1);
+}
+
+TEST(CaseRefusals, AnInconsistencyOnAnEntryTheFileDoesNotSetNamesItsDefault) {
+  // an inconsistency found on an entry the file does not set names its declared default
+  const std::string t = with(kMinimalTube, "  set kind = tube", "  set kind = sheet");
+  const auto e = expect_error(t);
+  EXPECT_EQ(e.entry, "loading/protocol");
+  EXPECT_EQ(e.line, 0);
+  EXPECT_EQ(e.value, "pressure (default)");
+}
+
+// ---- the kind of a file is its content ----
+
+TEST(CaseKinds, KindIsReadFromTheContentNotTheFileName) {
+  EXPECT_EQ(case_kind(kMinimalTube), CaseKind::model);
+  EXPECT_EQ(case_kind("set name = x\nsubsection geometry\n  set kind = peel\nend\n"),
+            CaseKind::peel);
+  // a shipped peel case under a name that does not start with peel_
+  const fs::path dir = fs::temp_directory_path() / "mesowall_test_case_kind";
+  fs::create_directories(dir);
+  fs::copy_file(cases_dir() / "peel_a60.prm", dir / "delamination_variant.prm",
+                fs::copy_options::overwrite_existing);
+  EXPECT_EQ(case_file_kind((dir / "delamination_variant.prm").string()), CaseKind::peel);
+  // and a model case named like a peel case is a model case
+  fs::copy_file(cases_dir() / "tube_a30_neo_hookean.prm", dir / "peel_lookalike.prm",
+                fs::copy_options::overwrite_existing);
+  EXPECT_EQ(case_file_kind((dir / "peel_lookalike.prm").string()), CaseKind::model);
+  // the model parser refuses a peel case by its kind, at the kind's entry
+  const auto e = expect_error("set name = x\nsubsection geometry\n  set kind = peel\nend\n");
+  EXPECT_EQ(e.entry, "geometry/kind");
+  fs::remove_all(dir);
+}
+
+// ---- the result cache key follows the declared readers ----
+
+TEST(CacheKey, AnEntryChangesTheKeysOfExactlyTheModelsThatReadIt) {
+  const Case base = parse_case_string(kMinimalTube, "small.prm");
+  struct Change {
+    std::string subsection, entry, value;
+    std::vector<Model> changed;
+  };
+  const std::vector<Model> all{Model::dpd, Model::membrane, Model::thickwall, Model::fe,
+                               Model::cauchy_born};
+  const std::vector<Change> changes = {
+      {"material", "mu0", "8 kPa", all},
+      {"material", "kappa", "0.05", all}, // (the case below runs the membrane only)
+      {"dpd", "matrix curvature difference stiffness", "2000", {Model::dpd}},
+      {"dpd", "k_a", "3 kPa", {Model::dpd, Model::cauchy_born}},
+      {"dpd", "stagnation steps", "0", {Model::dpd}},
+      {"continuum", "fe refinement", "1", {Model::fe}},
+      {"continuum", "thick wall points", "32", {Model::thickwall}},
+      {"loading", "steps", "5", all},
+      {"comparison", "relative tolerance", "0.5", {}},
+  };
+  for (const auto& ch : changes) {
+    SCOPED_TRACE(ch.entry);
+    std::string t = kMinimalTube + "subsection " + ch.subsection + "\n  set " + ch.entry + " = " +
+                    ch.value + "\nend\n";
+    if (ch.entry == "kappa")
+      t = with(t, "set name = small", "set name = small\nset models = membrane");
+    const Case c = parse_case_string(t, "small.prm");
+    for (Model m : all) {
+      const bool expected = std::find(ch.changed.begin(), ch.changed.end(), m) != ch.changed.end();
+      EXPECT_EQ(model_input_key(c, m) != model_input_key(base, m), expected) << to_string(m);
+    }
+  }
+  // the unit as written is an input (it names the output column): 150 mmHg vs the same in kPa
+  const Case mmhg = parse_case_string(
+      with(kMinimalTube, "set max load = 20 kPa", "set max load = 150 mmHg"), "a.prm");
+  const Case kpa = parse_case_string(
+      with(kMinimalTube, "set max load = 20 kPa", "set max load = 19.9983 kPa"), "a.prm");
+  EXPECT_NE(model_input_key(mmhg, Model::membrane), model_input_key(kpa, Model::membrane));
+}
+
+TEST(Defaults, ADefaultConstructedCaseHasTheDeclaredDefaults) {
+  // Case() and a file that sets nothing but its name read the same declaration
+  const Case parsed = parse_case_string("set name = x\n", "x.prm");
+  Case built;
+  built.name = "x";
+  built.file = "x.prm";
+  for (Model m : {Model::dpd, Model::membrane, Model::thickwall, Model::fe, Model::cauchy_born})
+    EXPECT_EQ(model_input_key(built, m), model_input_key(parsed, m)) << to_string(m);
+  EXPECT_DOUBLE_EQ(built.fibres.diagonal.k1, 996.6);
+  EXPECT_DOUBLE_EQ(built.continuum.fe_bulk_ratio, 1000.0);
+}
+
+TEST(CaseKinds, APeelCaseWithoutItsKindIsToldSo) {
+  const auto e = expect_error("set name = x\nset figures = fig7\n");
+  expect_message(e, 2, "figures", "fig7");
+  EXPECT_NE(std::string(e.what()).find("kind = peel"), std::string::npos) << e.what();
 }

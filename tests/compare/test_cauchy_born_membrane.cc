@@ -23,10 +23,10 @@ Case tube_case(double alpha_deg, dpd::MatrixConfig::Model model) {
   c.geometry.kind = dpd::GeometryConfig::Kind::tube;
   c.geometry.radius = 4.745;
   c.geometry.thickness = 0.43;
-  c.material.alpha_deg = alpha_deg;
-  c.dpd.matrix_model = model;
-  c.dpd.l0 = 1.485;
-  c.dpd.fibre_l0 = alpha_deg == 40.0 ? 1.440 : 1.485;
+  c.fibres.alpha_deg = alpha_deg;
+  c.matrix.model = model;
+  c.geometry.l0 = 1.485;
+  c.fibres.l0 = alpha_deg == 40.0 ? 1.440 : 1.485;
   return c;
 }
 
@@ -35,8 +35,8 @@ Case sheet_case(double alpha_deg, dpd::MatrixConfig::Model model) {
   c.name = "cb_test_sheet";
   c.geometry.kind = dpd::GeometryConfig::Kind::sheet;
   c.geometry.thickness = 0.5;
-  c.dpd.l0 = 0.206;
-  c.dpd.fibre_l0 = alpha_deg == 40.0 ? 0.204 : 0.206;
+  c.geometry.l0 = 0.206;
+  c.fibres.l0 = alpha_deg == 40.0 ? 0.204 : 0.206;
   return c;
 }
 
@@ -79,7 +79,7 @@ TEST(CauchyBornMembrane, NeoHookeanLatticeIsTheGohMembraneOnTubes) {
       // the GOH law. The diagonal fibres at ±α from the axis (l2): λ² = l1² sin²α + l2² cos²α.
       const double sa = std::sin(alpha * M_PI / 180.0), ca = std::cos(alpha * M_PI / 180.0);
       const double e = l1 * l1 * sa * sa + l2 * l2 * ca * ca - 1.0;
-      if (c.material.diagonal.k2 * e * e > 300.0) {
+      if (c.fibres.diagonal.k2 * e * e > 300.0) {
         EXPECT_TRUE(std::isfinite(a.norm())) << "alpha " << alpha;
         continue;
       }
@@ -105,22 +105,22 @@ TEST(CauchyBornMembrane, FourFibreNeoHookeanLatticeIsTheGohMembrane) {
   Case c = tube_case(30.0, dpd::MatrixConfig::Model::neo_hookean);
   c.geometry.radius = 0.191;
   c.geometry.thickness = 0.065;
-  c.material.layout = dpd::FibreConfig::Layout::four_fibre;
-  c.material.mu0 = 21.22;
-  c.material.diagonal = {0.04, 1.16};
-  c.material.circumferential = {7.025, 0.09};
-  c.material.axial = {9.25, 0.07};
-  c.dpd.l0 = 0.04277;
-  c.dpd.fibre_l0 = 0.04311;
+  c.fibres.layout = dpd::FibreConfig::Layout::four_fibre;
+  c.matrix.mu0 = 21.22;
+  c.fibres.diagonal = {0.04, 1.16};
+  c.fibres.circumferential = {7.025, 0.09};
+  c.fibres.axial = {9.25, 0.07};
+  c.geometry.l0 = 0.04277;
+  c.fibres.l0 = 0.04311;
   const CauchyBornMembrane cb(c);
   const auto goh = goh_membrane_law(c);
   expect_same_tensions(cb, goh, "four-fibre neo_hookean");
   // The paper's four-fibre matrix (table 3: wlc_pow, k_a = 0, l_max/l0 = 2) on the same lattice:
   // independent of the patch size, stress-free at F = I.
   Case w = c;
-  w.dpd.matrix_model = dpd::MatrixConfig::Model::wlc_pow;
-  w.dpd.k_a = 0.0;
-  w.dpd.l_max_ratio = 2.0;
+  w.matrix.model = dpd::MatrixConfig::Model::wlc_pow;
+  w.matrix.k_a = 0.0;
+  w.matrix.l_max_ratio = 2.0;
   CauchyBornOptions small, big;
   small.window_periods = 1;
   big.window_periods = 5;
@@ -146,11 +146,11 @@ TEST(CauchyBornMembrane, IndependentOfPatchSize) {
 TEST(CauchyBornMembrane, WlcPowSmallStrainModuli) {
   // conventions §3: small-strain shear modulus mu0 h0, area modulus (2 mu0 + k_a) h0. Matrix only.
   Case c = sheet_case(30.0, dpd::MatrixConfig::Model::wlc_pow);
-  c.material.layout = dpd::FibreConfig::Layout::none;
+  c.fibres.layout = dpd::FibreConfig::Layout::none;
   for (double k_a : {0.0, 7.64, 30.0}) {
-    c.dpd.k_a = k_a;
+    c.matrix.k_a = k_a;
     const CauchyBornMembrane cb(c);
-    const double e = 1e-5, mu = c.material.mu0, h = c.geometry.thickness;
+    const double e = 1e-5, mu = c.matrix.mu0, h = c.geometry.thickness;
     // Pure shear (1+e, 1/(1+e)): N1 - N2 = 2 (2 mu h) e to first order... tension difference
     // = 4 mu h e (Cauchy, small strain).
     const Eigen::Vector2d s = cb.tensions(1.0 + e, 1.0 / (1.0 + e));

@@ -239,7 +239,7 @@ TEST(RunCases, ConcurrentEqualsSequentialAndReusesEqualInputs) {
   // b differs from a only in the DPD matrix: its continuum references are a's.
   Case b = a; // a twin differing only in the DPD matrix: its continuum references are a's
   b.name = "cli_tube_wlc";
-  b.dpd.matrix_model = dpd::MatrixConfig::Model::wlc_pow;
+  b.matrix.model = dpd::MatrixConfig::Model::wlc_pow;
   b.models = {Model::membrane, Model::thickwall}; // (its DPD is not needed here)
   RunOptions o;
   o.write = false;

@@ -123,7 +123,7 @@ std::pair<double, double> solve_homogeneous(dpd::Scene& scene, const dpd::TubeRe
 /// Prints the table; returns the infinite tube's lambda_z error against CB at the last load.
 double diagnose(const std::string& name, int refinement) {
   Case c = load_case(name);
-  c.dpd.refinement = refinement;
+  c.geometry.refinement = refinement;
   dpd::SceneConfig cfg = c.to_scene_config();
   dpd::Scene scene = dpd::build_scene(cfg);
   const dpd::TubeRegions reg = dpd::tube_regions(scene.mesh);
@@ -162,7 +162,7 @@ double diagnose(const std::string& name, int refinement) {
 /// Infinite tube at 20 kPa for three reference polygons of the circle R.
 void polygons(const std::string& name, int refinement) {
   Case c = load_case(name);
-  c.dpd.refinement = refinement;
+  c.geometry.refinement = refinement;
   dpd::SceneConfig cfg = c.to_scene_config();
   CauchyBornMembrane cb(cfg);
   const double R = c.geometry.radius, H = c.geometry.thickness;

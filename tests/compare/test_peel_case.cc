@@ -17,7 +17,9 @@ using namespace mesowall::compare;
 namespace fs = std::filesystem;
 
 namespace {
-std::string cases_dir() { return (fs::path(MESOWALL_SOURCE_DIR) / "cases").string(); }
+std::string cases_dir() {
+  return (fs::path(MESOWALL_SOURCE_DIR) / "cases").string();
+}
 
 /// The CaseError of parsing text, or a failure.
 CaseError error_of(const std::string& text) {
@@ -137,11 +139,10 @@ TEST(PeelCaseFiles, ReportUsesTheEnsembleMeanNotTheLastSeed) {
   // ensemble means 0.7 (30 deg) > 0.6 (60 deg); the last seeds say the opposite (0.1 < 0.9)
   for (const auto& [alpha, mean, last] : {std::tuple{30, 0.7, 0.1}, std::tuple{60, 0.6, 0.9}}) {
     const std::string name = "peel_r" + std::to_string(alpha);
-    cases.push_back(parse_peel_case_string("set name = " + name + "\nset label = a" +
-                                               std::to_string(alpha) +
-                                               "\nsubsection material\n  set alpha = " +
-                                               std::to_string(alpha) + "\nend\n",
-                                           name + ".prm"));
+    cases.push_back(parse_peel_case_string(
+        "set name = " + name + "\nset label = a" + std::to_string(alpha) +
+            "\nsubsection material\n  set alpha = " + std::to_string(alpha) + "\nend\n",
+        name + ".prm"));
     fs::create_directories(out / name);
     std::ofstream(out / name / "summary.json")
         << "{\n  \"alpha_deg\": " << alpha << ",\n  \"n_seeds\": 2,\n"
@@ -154,4 +155,36 @@ TEST(PeelCaseFiles, ReportUsesTheEnsembleMeanNotTheLastSeed) {
   const std::string md = peel_report_section(out.string(), cases);
   EXPECT_NE(md.find("0.7 vs 0.6 mN/mm -> **holds**"), std::string::npos) << md;
   fs::remove_all(out);
+}
+
+TEST(PeelCaseFiles, TemplateParsesOnceNamedAndHoldsTheDeclaredDefaults) {
+  std::string t = peel_case_template();
+  for (const auto& [from, to] :
+       {std::pair<std::string, std::string>{"set name = \n", "set name = peel_t\n"},
+        {"set label = \n", "set label = t\n"}}) {
+    const auto k = t.find(from);
+    ASSERT_NE(k, std::string::npos) << from;
+    t.replace(k, from.size(), to);
+  }
+  const PeelCase c = parse_peel_case_string(t, "template.prm");
+  const PeelCase d = parse_peel_case_string(minimal, "minimal.prm");
+  EXPECT_EQ(c.config.seeds, d.config.seeds);
+  EXPECT_EQ(c.config.seeds.size(), 5u);
+  EXPECT_EQ(c.config.n_threads, 2);
+  EXPECT_DOUBLE_EQ(c.config.fibres.k_mf, 0.1);
+  EXPECT_DOUBLE_EQ(c.config.l0, d.config.l0);
+}
+
+TEST(PeelCaseFiles, RecognisedByContentUnderAnyName) {
+  const fs::path dir = fs::temp_directory_path() / "mesowall_test_peel_kind";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  fs::copy_file(fs::path(cases_dir()) / "peel_a30.prm", dir / "baseline.prm");
+  fs::copy_file(fs::path(cases_dir()) / "tube_a30_neo_hookean.prm", dir / "peel_tube.prm");
+  const auto cases = all_peel_cases(dir.string());
+  ASSERT_EQ(cases.size(), 1u);
+  EXPECT_EQ(cases[0].name, "peel_a30");
+  EXPECT_TRUE(is_peel_case_file((dir / "baseline.prm").string()));
+  EXPECT_FALSE(is_peel_case_file((dir / "peel_tube.prm").string()));
+  fs::remove_all(dir);
 }

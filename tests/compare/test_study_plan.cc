@@ -56,10 +56,10 @@ TEST(StudyPlan, DpdLevelsHalveL0AndContainTheCase) {
     for (std::size_t k = 0; k < 4; ++k) {
       const Case& v = p.variants[k];
       EXPECT_EQ(v.models.front(), Model::dpd);
-      const Model ref = c.dpd.matrix_model == dpd::MatrixConfig::Model::wlc_pow ? Model::cauchy_born
+      const Model ref = c.matrix.model == dpd::MatrixConfig::Model::wlc_pow ? Model::cauchy_born
                                                                                 : Model::membrane;
       EXPECT_EQ(v.models.back(), ref);
-      const double h = v.dpd.l0 / std::ldexp(1.0, v.dpd.refinement);
+      const double h = v.geometry.l0 / std::ldexp(1.0, v.geometry.refinement);
       EXPECT_DOUBLE_EQ(p.entries[k].h, h);
       if (k > 0)
         EXPECT_NEAR(p.entries[k - 1].h / h, 2.0, 1e-12); // about 4x the particles
@@ -70,7 +70,7 @@ TEST(StudyPlan, DpdLevelsHalveL0AndContainTheCase) {
     const Case& v0 = p.variants[0];
     const double area = c.is_tube() ? 2 * M_PI * c.geometry.radius * c.geometry.length
                                     : c.geometry.width * c.geometry.length;
-    EXPECT_LE(area / (v0.dpd.l0 * v0.dpd.l0 * std::sqrt(3.0) / 2), 150.0 * 1.01);
+    EXPECT_LE(area / (v0.geometry.l0 * v0.geometry.l0 * std::sqrt(3.0) / 2), 150.0 * 1.01);
   }
 }
 
@@ -83,7 +83,7 @@ TEST(StudyPlan, FeLevelsAndToleranceSeries) {
   o.fe_degrees = {1, 2};
   const StudyPlan p = plan_study(c, o);
   ASSERT_EQ(p.variants.size(), 2u + 6u);
-  EXPECT_DOUBLE_EQ(p.variants[0].dpd.force_tolerance, 1e-2);
+  EXPECT_DOUBLE_EQ(p.variants[0].solver.force_tolerance, 1e-2);
   EXPECT_EQ(p.entries[0].kind, "dpd_tol");
   for (std::size_t i = 2; i < 8; ++i) {
     const Case& v = p.variants[i];

@@ -19,10 +19,10 @@ namespace {
 void check_against_reference(const std::string& name) {
   const Case c = load_case(name);
   const Model reference = dpd_reference(c);
-  ASSERT_GT(c.dpd.curvature_difference_stiffness, 0.0)
+  ASSERT_GT(c.matrix.curvature_difference_stiffness, 0.0)
       << name << ": the case should enable the curvature-difference stabiliser";
-  EXPECT_EQ(c.dpd.fibre_end_rows, dpd::FibreConfig::EndRows::cut) << name;
-  ASSERT_EQ(c.dpd.bending_stiffness, 0.0) << name << ": no hinge bending (it biases lambda_z)";
+  EXPECT_EQ(c.fibres.end_rows, dpd::FibreConfig::EndRows::cut) << name;
+  ASSERT_EQ(c.matrix.bending_stiffness, 0.0) << name << ": no hinge bending (it biases lambda_z)";
   const ModelResult dpd = run_ok(c, Model::dpd), ref = run_ok(c, reference);
   // every load step converged: one row per step of the load path, the last at 20 kPa
   ASSERT_EQ(dpd.table.rows.size(), ref.table.rows.size()) << name;
@@ -51,10 +51,10 @@ TEST(VerifyDpdTubeA40A50, Alpha50WlcPowWithinTheGoalsOfItsCauchyBornMembrane) {
 
 TEST(VerifyDpdTubeA40A50, StabiliserLeavesTheStableAlpha30TubeUnchanged) {
   Case plain = load_case("tube_a30_neo_hookean");
-  ASSERT_EQ(plain.dpd.curvature_difference_stiffness, 0.0);
+  ASSERT_EQ(plain.matrix.curvature_difference_stiffness, 0.0);
   Case stabilised = plain;
-  stabilised.dpd.curvature_difference_stiffness =
-      load_case("tube_a40_neo_hookean").dpd.curvature_difference_stiffness;
+  stabilised.matrix.curvature_difference_stiffness =
+      load_case("tube_a40_neo_hookean").matrix.curvature_difference_stiffness;
   const ModelResult a = run_ok(plain, Model::dpd), b = run_ok(stabilised, Model::dpd);
   const double d_theta = max_relative(b.table, a.table, "lambda_theta");
   const double d_z = max_relative(b.table, a.table, "lambda_z");

@@ -82,7 +82,7 @@ struct Errors {
 /// The continuum limit a DPD run is verified against (conventions §7): the GOH membrane for the
 /// neo_hookean matrix, the lattice's own Cauchy-Born membrane for wlc_pow.
 inline Model dpd_reference(const Case& c) {
-  return c.dpd.matrix_model == dpd::MatrixConfig::Model::neo_hookean ? Model::membrane
+  return c.matrix.model == dpd::MatrixConfig::Model::neo_hookean ? Model::membrane
                                                                       : Model::cauchy_born;
 }
 
@@ -91,16 +91,16 @@ inline Errors tube_errors(const Case& c, Model reference) {
   Errors e;
   e.lambda_theta = max_relative(dpd.table, ref.table, "lambda_theta");
   e.lambda_z = max_relative(dpd.table, ref.table, "lambda_z");
-  report(c.name + " (refinement " + std::to_string(c.dpd.refinement) + ")", to_string(reference),
+  report(c.name + " (refinement " + std::to_string(c.geometry.refinement) + ")", to_string(reference),
          dpd, {{"lambda_theta", e.lambda_theta}, {"lambda_z", e.lambda_z}});
   return e;
 }
 
 /// Errors at the paper's resolution and at 4x the particles, with the observed order.
 inline std::pair<Errors, Errors> tube_convergence(Case c, Model reference) {
-  c.dpd.refinement = 0;
+  c.geometry.refinement = 0;
   const Errors e0 = tube_errors(c, reference);
-  c.dpd.refinement = 1;
+  c.geometry.refinement = 1;
   const Errors e1 = tube_errors(c, reference);
   std::cout << "[verify] " << c.name << ": observed order lambda_theta "
             << std::log2(e0.lambda_theta / e1.lambda_theta) << ", lambda_z "

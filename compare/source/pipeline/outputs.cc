@@ -153,7 +153,7 @@ Json summary_json(const CaseRun& run) {
   j["load_column"] = c.load_column();
   j["geometry"] = c.is_tube() ? "tube" : "sheet";
   j["matrix_model"] =
-      c.dpd.matrix_model == dpd::MatrixConfig::Model::wlc_pow ? "wlc_pow" : "neo_hookean";
+      c.matrix.model == dpd::MatrixConfig::Model::wlc_pow ? "wlc_pow" : "neo_hookean";
   j["wall_seconds"] = number(run.wall_seconds);
   j["elapsed_seconds"] = number(run.elapsed_seconds);
   double cpu = 0.0;

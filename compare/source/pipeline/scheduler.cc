@@ -53,9 +53,9 @@ double expected_cost(const Case& c, Model m) {
            (c.loading.n_steps + 1);
   const double area = c.is_tube() ? 2.0 * M_PI * c.geometry.radius * c.geometry.length
                                   : c.geometry.width * c.geometry.length;
-  const double l = c.dpd.l0 / std::ldexp(1.0, c.dpd.refinement);
+  const double l = c.geometry.l0 / std::ldexp(1.0, c.geometry.refinement);
   return std::pow(area / (l * l), 1.2) * (c.loading.n_steps + 1 + c.n_preload_steps()) /
-         std::max(1e-12, std::pow(c.dpd.force_tolerance, 0.05));
+         std::max(1e-12, std::pow(c.solver.force_tolerance, 0.05));
 }
 
 /// The models of a batch of cases run on a few threads.

@@ -20,10 +20,10 @@ std::vector<std::size_t> representative_cases(const std::vector<Case>& cases) {
   auto family = [](const Case& c) -> std::string {
     if (!c.is_tube())
       return "sheet";
-    return c.material.layout == dpd::FibreConfig::Layout::four_fibre ? "four-fibre" : "tube";
+    return c.fibres.layout == dpd::FibreConfig::Layout::four_fibre ? "four-fibre" : "tube";
   };
   auto good = [](const Case& x) {
-    return x.dpd.matrix_model == dpd::MatrixConfig::Model::neo_hookean &&
+    return x.matrix.model == dpd::MatrixConfig::Model::neo_hookean &&
            x.loading.protocol != Protocol::axial_force;
   };
   std::map<std::string, std::size_t> best;
@@ -50,7 +50,7 @@ StudyOptions full_verify_study_options(const Case& c, int dpd_levels) {
   so.fe_levels = 3;             // Q1: levels 0, 1, 2
   so.fe_levels_high_degree = 2; // Q2: levels 0, 1 (level 2 costs minutes per case)
   so.fe_degrees = {1, 2};
-  so.dpd_tolerances = {1e-2, 1e-4, 1e-6, c.dpd.force_tolerance};
+  so.dpd_tolerances = {1e-2, 1e-4, 1e-6, c.solver.force_tolerance};
   std::sort(so.dpd_tolerances.begin(), so.dpd_tolerances.end());
   so.dpd_tolerances.erase(std::unique(so.dpd_tolerances.begin(), so.dpd_tolerances.end()),
                           so.dpd_tolerances.end());

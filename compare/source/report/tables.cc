@@ -67,11 +67,11 @@ double error_goal(const Case& c, const std::string& model, const std::string& re
     return 0.0;
   // wlc_pow is judged against its own Cauchy-Born membrane; its distance from the GOH membrane is
   // the model-form error, reported but not a goal.
-  if (reference == "membrane" && c.dpd.matrix_model == dpd::MatrixConfig::Model::wlc_pow)
+  if (reference == "membrane" && c.matrix.model == dpd::MatrixConfig::Model::wlc_pow)
     return 0.0;
   if (!c.is_tube())
     return quantity == "lambda_x" || quantity == "lambda_y" ? 0.02 : 0.0;
-  if (c.material.layout == dpd::FibreConfig::Layout::four_fibre)
+  if (c.fibres.layout == dpd::FibreConfig::Layout::four_fibre)
     return quantity == "outer_diameter_mm" ? 0.02 : quantity == "axial_force_mN" ? 0.05 : 0.0;
   return quantity == "lambda_theta" ? 0.01 : quantity == "lambda_z" ? 0.025 : 0.0;
 }

@@ -1,75 +1,33 @@
 #pragma once
 /// @file case_parser.h
-/// @brief Reads a case file (deal.II .prm, dealii::ParameterHandler) into a compare::Case.
+/// @brief Reads a case file (deal.II .prm, dealii::ParameterHandler) into a compare::Case, with
+/// the entries of parameters/case_parameters.h.
 ///
-/// Every entry is declared with a pattern; quantities carry an optional unit ("0.43 mm",
-/// "150 mmHg", "18 mN"; without a unit the conventions §1 unit is assumed). The file is checked as
-/// a whole BEFORE anything is computed or written; the first problem throws a CaseError whose
-/// message is "<file>:<line>: entry '<name>': <what is wrong> (value '<v>')".
+/// Quantities carry an optional unit ("0.43 mm", "150 mmHg", "18 mN"; without a unit the project
+/// unit is assumed). The file is checked as a whole BEFORE anything is computed or written: the
+/// grammar and every pattern by deal.II's parser, then the physical consistency of the entries
+/// and whether the case's models can run it. The first problem throws a CaseError whose message
+/// is "<file>:<line>: entry '<name>': <what is wrong> (value '<v>')".
 
 #include "mesowall/compare/case.h"
+#include "mesowall/compare/parameters/patterns.h"
 
-#include <deal.II/base/parameter_handler.h>
-#include <deal.II/base/patterns.h>
-
-#include <memory>
-#include <stdexcept>
 #include <string>
 
 namespace mesowall::compare {
 
-/// A malformed case file: file, line (1-based; 0 if unknown), entry and offending value.
-class CaseError : public std::runtime_error {
- public:
-  CaseError(const std::string& file, int line, const std::string& entry, const std::string& what,
-            const std::string& value);
-  std::string file;
-  int line;
-  std::string entry; ///< qualified entry name, e.g. "geometry/thickness"
-  std::string problem;
-  std::string value;
-};
+/// Fewest matrix particles around a tube the dpd model accepts: a ring of fewer than six chords
+/// is not a cylinder (its cross-section area is below 83 % of the circle's).
+inline constexpr int min_particles_around = 6;
 
-/// A physical quantity with an optional unit, converted to the conventions §1 unit of its kind.
-class QuantityPattern : public dealii::Patterns::PatternBase {
- public:
-  enum class Dimension {
-    none,
-    length,
-    pressure,
-    force,
-    pressure_or_force,
-    stiffness,
-    angle,
-    energy
-  };
-  /// Accepts values in [min, max] (min excluded if !min_inclusive), in units of dimension d; a
-  /// non-empty keyword (e.g. "default") is accepted as well.
-  QuantityPattern(Dimension d, double min, double max, bool min_inclusive = true,
-                  std::string keyword = "");
-  bool match(const std::string& value) const override;
-  std::string description(const OutputStyle style = Machine) const override;
-  std::unique_ptr<dealii::Patterns::PatternBase> clone() const override;
-  /// Empty if the value is acceptable, else what is wrong with it (for the error message).
-  std::string explain(const std::string& value) const;
-  /// The value in the conventions §1 unit (mm, kPa, mN, mN/mm, deg); optionally the unit as
-  /// written. Throws std::invalid_argument if explain() is not empty.
-  double convert(const std::string& value, std::string* unit = nullptr) const;
-  const std::string& keyword() const { return keyword_; }
+/// What a case file describes, read from its content (geometry/kind): a model case (tube or
+/// sheet, compare::Case) or a peel case (peel_case.h).
+enum class CaseKind { model, peel };
 
- private:
-  Dimension dim_;
-  double min_, max_;
-  bool min_inclusive_;
-  std::string keyword_;
-};
-
-/// Converts "<number> [unit]" to the conventions §1 unit; throws std::invalid_argument.
-double parse_quantity(const std::string& value, QuantityPattern::Dimension d,
-                      std::string* unit = nullptr);
-
-/// Declares every case entry (with its pattern and documentation) in prm.
-void declare_case_parameters(dealii::ParameterHandler& prm);
+/// The kind of the case file text (geometry/kind = peel: peel; anything else: model).
+CaseKind case_kind(const std::string& text);
+/// The kind of a case file; throws CaseError when it cannot be read.
+CaseKind case_file_kind(const std::string& path);
 
 /// The whole text of a case file (model or peel case); throws CaseError (line 0, entry "-")
 /// naming the file when it cannot be opened or read.

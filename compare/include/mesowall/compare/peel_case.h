@@ -1,23 +1,13 @@
 #pragma once
 /// @file peel_case.h
-/// @brief Peel (delamination) case files cases/peel_*.prm (paper figures 6-8, table 4): parser
-/// with file:line:entry errors (the run of a case: pipeline/peel_run.h; its report section:
+/// @brief Peel (delamination) case files (geometry/kind = peel; paper figures 6-8, table 4):
+/// parser with file:line:entry errors (the run of a case: pipeline/peel_run.h; its report section:
 /// report/peel_section.h).
 ///
 /// A case file holds one variant (e.g. alpha = 30 deg of figure 7); the `figures` entry lists the
 /// comparisons it belongs to (fig7, fig8a, fig8b; the baseline is in all three), the `label`
-/// names the variant. Entries (units of conventions §1, a unit may be written after the number):
-///
-///     set name = peel_fig7_a30          set figures = fig7         set label = 30 deg
-///     subsection geometry   width, length, thickness, l0, precrack length, fold precrack
-///     subsection material   mu0, alpha, k1, k2, k_mf, fibres (two_fibre|none)
-///     subsection interface  k_mm mean, k_mm sd, l_crit mean, l_crit sd, truncation
-///     subsection drive      travel per step, pull velocity, drag factor, grip drag factor,
-///                           release travel, end displacement, time step safety, max steps,
-///                           gamma fraction, temperature
-///     subsection ensemble   seeds, threads, output rows, snapshots
-///
-/// `mesowall template-peel` is not provided: peel_case_template() returns a documented file.
+/// names the variant. Its entries are declared once in parameters/peel_parameters.h;
+/// `mesowall template peel` prints them with their defaults.
 
 #include "mesowall/dpd/peel/peel.h"
 
@@ -37,9 +27,12 @@ struct PeelCase {
   std::string label; ///< variant name in that group's legend
   std::string file;  ///< the file it was read from
   dpd::PeelConfig config;
+
+  /// Every entry at its declared default.
+  PeelCase();
 };
 
-/// True for a file name of the form peel_*.prm (these are peel cases, not compare::Case files).
+/// True for a .prm file whose content is a peel case (geometry/kind = peel), whatever its name.
 bool is_peel_case_file(const std::string& path);
 
 /// Parses and validates a peel case file; throws CaseError ("<file>:<line>: entry '<name>': ...").

@@ -43,6 +43,9 @@ struct FibreConfig {
   FibreLaw circumferential; ///< four-fibre only (x direction on a sheet)
   FibreLaw axial;           ///< four-fibre only (y direction on a sheet)
   double k_mf = -1.0;       ///< binding stiffness (mN/mm); negative: default 1e4 mu0 H
+  /// GOH dispersion κ of every family. The particle lattice models κ = 0 only: build_scene()
+  /// refuses other values (the continuum references read it).
+  double kappa = 0.0;
   /// Tube only: where the first and last fibre rows go when whole diamond rows do not fit the
   /// tube length. on_end_planes: moved axially onto the end planes (the end groups hold fibre
   /// particles, needed for a prescribed stretch or axial force; the end-row bonds change angle);

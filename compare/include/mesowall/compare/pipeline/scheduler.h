@@ -2,6 +2,7 @@
 /// @file scheduler.h
 /// @brief Runs the models of many cases on a few threads, each model with equal inputs once.
 
+#include "mesowall/compare/pipeline/cache_key.h"
 #include "mesowall/compare/pipeline/case_run.h"
 
 #include <functional>
@@ -21,9 +22,5 @@ namespace mesowall::compare {
 /// lines. Returns the runs in the order of `cases`.
 std::vector<CaseRun> run_cases(const std::vector<Case>& cases, const RunOptions& options,
                                const std::function<void(const CaseRun&)>& on_case = nullptr);
-
-/// A key that is equal for two cases exactly when model m gets the same inputs in both (so its
-/// result can be reused). Every model is deterministic, the DPD included.
-std::string model_input_key(const Case& c, Model m);
 
 } // namespace mesowall::compare
