@@ -7,6 +7,7 @@
 #include "mesowall/compare/case_parser.h"
 #include "mesowall/compare/peel_case.h"
 #include "mesowall/compare/pipeline/commands.h"
+#include "mesowall/compare/sweep.h"
 
 #include <algorithm>
 #include <iostream>
@@ -99,7 +100,7 @@ CommandOptions parse_args(const std::vector<std::string>& a, std::size_t first,
 } // namespace
 
 std::string usage() {
-  return R"(usage: mesowall <command> [options]
+  return std::string(R"(usage: mesowall <command> [options]
 
 commands:
   run CASE.prm [--model M[,M...]] [--out DIR]
@@ -123,13 +124,14 @@ commands:
   calibrate CASE.prm [--out DIR] [--write-case FILE.prm]
       fit k_a and l_max/l0 of a wlc_pow case to the GOH membrane (Cauchy-Born, no particle
       run); DIR/<case>/calibration.csv and optionally a calibrated copy of the case file
-  template [peel]
+)") + sweep_usage() +
+         std::string(R"(  template [peel]
       print a case file (tube or sheet; peel: a peel case) with every entry at its default
   --help
       this text
 
 exit codes: 0 success, 1 a case file or a model failed, 2 bad arguments
-)";
+)");
 }
 
 int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
@@ -157,6 +159,8 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
                                  out, err);
     if (cmd == "calibrate")
       return calibrate_command(parse_args(args, 1, {"--out", "--write-case"}), out);
+    if (cmd == "sweep")
+      return sweep_command(args, out, err);
     if (cmd == "template") {
       if (args.size() > 2 || (args.size() == 2 && args[1] != "peel"))
         throw UsageError("template takes no argument, or 'peel'");

@@ -161,10 +161,40 @@ CauchyBornMembrane::CauchyBornMembrane(const dpd::SceneConfig& config,
   patch.solver.verbose = false;
   Periods pm, pf;
   double sidef = 0.0;
-  periods_of(patch.geometry, pm, pf, sidef);
   auto& I = *impl_;
-  I.scene = build_lattice(patch);
-  I.X0 = I.scene.mesh.X0;
+  double Lx = 0.0, Ly = 0.0;
+  // The generated lattice's periods differ from the nominal ones (whole diamonds, even rows), so
+  // a patch that comes out short is enlarged by its shortfall and built again.
+  for (int attempt = 0;; ++attempt) {
+    periods_of(patch.geometry, pm, pf, sidef);
+    I.scene = build_lattice(patch);
+    I.X0 = I.scene.mesh.X0;
+    // Window: integral lengths a whole number of periods of the coarser lattice,
+    // ramps one period of each lattice, centred on the patch.
+    Lx = k * std::max(pm.px, pf.px);
+    Ly = k * std::max(pm.py, pf.py);
+    const Eigen::Vector2d lo = I.X0.topRows<2>().rowwise().minCoeff(),
+                          hi = I.X0.topRows<2>().rowwise().maxCoeff();
+    I.centre = 0.5 * (lo + hi);
+    const double reach_g = std::max(pm.px, 2.0 * sidef);
+    const double need_x = 0.5 * (Lx + std::max(pm.px, pf.px)) + reach_g + pm.px;
+    const double need_y = 0.5 * (Ly + std::max(pm.py, pf.py)) + reach_g + pm.px;
+    const double short_x = need_x - 0.5 * (hi.x() - lo.x());
+    const double short_y = need_y - 0.5 * (hi.y() - lo.y());
+    if (short_x <= 0.0 && short_y <= 0.0)
+      break;
+    if (attempt == 3) {
+      std::ostringstream m;
+      m << "CauchyBornMembrane: generated patch " << hi.x() - lo.x() << " x " << hi.y() - lo.y()
+        << " mm too small for its window " << Lx << " x " << Ly << " mm (needs " << 2.0 * need_x
+        << " x " << 2.0 * need_y << ")";
+      throw std::runtime_error(m.str());
+    }
+    if (short_x > 0.0)
+      patch.geometry.width += 2.0 * short_x + std::max(pm.px, pf.px);
+    if (short_y > 0.0)
+      patch.geometry.length += 2.0 * short_y + std::max(pm.py, pf.py);
+  }
   const auto& X = I.X0;
   const long n = X.cols();
 
@@ -174,22 +204,6 @@ CauchyBornMembrane::CauchyBornMembrane(const dpd::SceneConfig& config,
                                                                                  : fibre_ids)
         .push_back(static_cast<int>(i));
 
-  // Window: integral lengths a whole number of periods of the coarser lattice,
-  // ramps one period of each lattice, centred on the patch.
-  const double Lx = k * std::max(pm.px, pf.px), Ly = k * std::max(pm.py, pf.py);
-  Eigen::Vector2d lo = X.topRows<2>().rowwise().minCoeff(),
-                  hi = X.topRows<2>().rowwise().maxCoeff();
-  I.centre = 0.5 * (lo + hi);
-  const double reach_g = std::max(pm.px, 2.0 * sidef);
-  const double need_x = 0.5 * (Lx + std::max(pm.px, pf.px)) + reach_g + pm.px;
-  const double need_y = 0.5 * (Ly + std::max(pm.py, pf.py)) + reach_g + pm.px;
-  if (0.5 * (hi.x() - lo.x()) < need_x || 0.5 * (hi.y() - lo.y()) < need_y) {
-    std::ostringstream m;
-    m << "CauchyBornMembrane: generated patch " << hi.x() - lo.x() << " x " << hi.y() - lo.y()
-      << " mm too small for its window " << Lx << " x " << Ly << " mm (needs " << 2.0 * need_x
-      << " x " << 2.0 * need_y << ")";
-    throw std::runtime_error(m.str());
-  }
   I.area = Lx * Ly;
   I.w_matrix.setZero(n);
   I.w_fibre.setZero(n);

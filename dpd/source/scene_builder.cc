@@ -20,6 +20,13 @@
 
 namespace mesowall::dpd {
 
+double default_curvature_difference_stiffness(const SceneConfig& c) {
+  if (c.fibres.layout == FibreConfig::Layout::none || c.geometry.kind != GeometryConfig::Kind::tube)
+    return 0.0;
+  return curvature_difference_ratio * c.matrix.mu0 * c.geometry.thickness * c.geometry.l0 *
+         c.geometry.l0;
+}
+
 TermSelection select_terms(const SceneConfig& c) {
   TermSelection s;
   const bool tube = c.geometry.kind == GeometryConfig::Kind::tube;
@@ -30,7 +37,10 @@ TermSelection select_terms(const SceneConfig& c) {
   s.fibre_springs = c.fibres.layout != FibreConfig::Layout::none;
   s.binding = s.fibre_springs;
   s.matrix_bending = c.matrix.bending_stiffness > 0.0;
-  s.matrix_curvature_difference = c.matrix.curvature_difference_stiffness > 0.0;
+  s.curvature_difference_stiffness = c.matrix.curvature_difference_stiffness < 0.0
+                                         ? default_curvature_difference_stiffness(c)
+                                         : c.matrix.curvature_difference_stiffness;
+  s.matrix_curvature_difference = s.curvature_difference_stiffness > 0.0;
   s.k_mf = c.fibres.k_mf < 0.0 ? 1e4 * c.matrix.mu0 * c.geometry.thickness : c.fibres.k_mf;
   for (const auto& step : c.load_path) {
     if (tube && step.pressure_kPa != 0.0)
@@ -129,7 +139,7 @@ Scene build_scene(const SceneConfig& config, WallMesh wall_mesh) {
     scene.terms.push_back(std::make_unique<MatrixBending>(mesh, config.matrix.bending_stiffness));
   if (s.matrix_curvature_difference)
     scene.terms.push_back(std::make_unique<MatrixCurvatureDifference>(
-        mesh, config.matrix.curvature_difference_stiffness));
+        mesh, s.curvature_difference_stiffness));
   if (s.fibre_springs)
     scene.terms.push_back(std::make_unique<FibreSprings>(mesh, fibre_laws(mesh, config.fibres)));
   if (s.binding && !mesh.topology.bindings.empty())

@@ -98,7 +98,7 @@ TEST(CaseParser, MmHgAndMicrometresConvertToKpaAndMm) {
   EXPECT_NEAR(scene.load_path.back().pressure_kPa, 19.9983, 1e-4);
 }
 
-TEST(CaseParser, MatrixStabiliserStiffnessesAreEnergiesDefaultingToAbsent) {
+TEST(CaseParser, MatrixStabiliserStiffnessesAreEnergies) {
   struct Entry {
     std::string name;
     double (*in_case)(const Case&);
@@ -110,10 +110,7 @@ TEST(CaseParser, MatrixStabiliserStiffnessesAreEnergiesDefaultingToAbsent) {
       {"matrix curvature difference stiffness",
        [](const Case& c) { return c.matrix.curvature_difference_stiffness; },
        [](const Case& c) { return c.to_scene_config().matrix.curvature_difference_stiffness; }}};
-  const Case c0 = parse_case_string(kMinimalTube, "small.prm");
   for (const Entry& e : entries) {
-    EXPECT_EQ(e.in_case(c0), 0.0) << e.name;
-    EXPECT_EQ(e.in_scene(c0), 0.0) << e.name;
     // 1 mJ = 1000 mN mm; 1 uJ = 1 mN mm
     for (const auto& [value, expected] : std::vector<std::pair<std::string, double>>{
              {"2.5 mN*mm", 2.5}, {"0.003 mJ", 3.0}, {"4 uJ", 4.0}, {"7", 7.0}}) {
@@ -128,6 +125,26 @@ TEST(CaseParser, MatrixStabiliserStiffnessesAreEnergiesDefaultingToAbsent) {
     const std::string unit = kMinimalTube + "subsection dpd\n  set " + e.name + " = 1 kPa\nend\n";
     EXPECT_THROW(parse_case_string(unit, "small.prm"), CaseError) << e.name;
   }
+}
+
+TEST(CaseParser, BendingIsAbsentAndTheCurvatureStabiliserIsSizedFromTheCaseByDefault) {
+  const Case c = parse_case_string(kMinimalTube, "small.prm");
+  EXPECT_EQ(c.matrix.bending_stiffness, 0.0);
+  EXPECT_LT(c.matrix.curvature_difference_stiffness, 0.0); // "default"
+  const auto s = dpd::select_terms(c.to_scene_config());
+  // D = 250 mu0 H l0^2 from the case's numbers
+  const double expected =
+      250.0 * c.matrix.mu0 * c.geometry.thickness * c.geometry.l0 * c.geometry.l0;
+  EXPECT_NEAR(s.curvature_difference_stiffness, expected, 1e-12 * expected);
+  EXPECT_TRUE(s.matrix_curvature_difference);
+  EXPECT_FALSE(s.matrix_bending);
+  // an explicit 0 removes the term
+  const Case off = parse_case_string(
+      kMinimalTube + "subsection dpd\n  set matrix curvature difference stiffness = 0\nend\n",
+      "small.prm");
+  EXPECT_FALSE(dpd::select_terms(off.to_scene_config()).matrix_curvature_difference);
+  EXPECT_EQ(c.fibres.end_rows, dpd::FibreConfig::EndRows::cut);
+  EXPECT_DOUBLE_EQ(c.continuum.fe_bulk_ratio, 1e5);
 }
 
 TEST(CaseParser, AngleInRadiansConvertsToDegrees) {
@@ -388,7 +405,7 @@ TEST(Defaults, ADefaultConstructedCaseHasTheDeclaredDefaults) {
   for (Model m : {Model::dpd, Model::membrane, Model::thickwall, Model::fe, Model::cauchy_born})
     EXPECT_EQ(model_input_key(built, m), model_input_key(parsed, m)) << to_string(m);
   EXPECT_DOUBLE_EQ(built.fibres.diagonal.k1, 996.6);
-  EXPECT_DOUBLE_EQ(built.continuum.fe_bulk_ratio, 1000.0);
+  EXPECT_DOUBLE_EQ(built.continuum.fe_bulk_ratio, 1e5);
 }
 
 TEST(CaseKinds, APeelCaseWithoutItsKindIsToldSo) {

@@ -1,15 +1,18 @@
 /// @file test_verify_dpd_tube_a40_a50.cc
-/// @brief Table-1 tubes at alpha = 40 and 50 deg, paper resolution, with the cases' matrix
-/// curvature-difference stabiliser and fibre rows at their lattice positions, each fibre cut at
-/// the end planes (cases/tube_a40_*.prm, tube_a50_*.prm; docs/dpd-engine.md "Matrix curvature
-/// difference", docs/meshes.md "Fibre end rows"): the DPD run reaches 20 kPa at every load step,
-/// lambda_theta within 1 % and lambda_z within 2.5 % of the GOH membrane (neo_hookean) or of its
-/// Cauchy-Born membrane (wlc_pow), both angles: conventions §7 at the paper's resolution. And the
-/// stabiliser is bias-free: on the alpha = 30 deg tube, which is stable without it, adding it with
-/// the same stiffness changes neither stretch by more than 0.1 % (the hinge bending term of
-/// 5 mN*mm moved lambda_z by -27 %). 4x the particles: test_long_verify_dpd.cc. 2 s CPU per case.
+/// @brief Table-1 tubes at alpha = 40 and 50 deg, paper resolution, with the default matrix
+/// curvature-difference stabiliser and the default fibre rows at their lattice positions, each
+/// fibre cut at the end planes (cases/tube_a40_*.prm, tube_a50_*.prm; docs/dpd-engine.md "Matrix
+/// curvature difference", docs/meshes.md "Fibre end rows"): the DPD run reaches 20 kPa at every
+/// load step, lambda_theta within 1 % and lambda_z within 2.5 % of the GOH membrane (neo_hookean)
+/// or of its Cauchy-Born membrane (wlc_pow), both angles: the goals of conventions §7 at the
+/// paper's resolution. And the stabiliser is bias-free: on the alpha = 30 deg tube, which is stable
+/// without it, the default stabiliser changes neither stretch by more than 0.1 % (the hinge bending
+/// term of 5 mN*mm moved lambda_z by -27 %). 4x the particles: test_long_verify_dpd.cc. About 2 s
+/// CPU per case.
 
 #include "verify_support.h"
+
+#include <mesowall/dpd/scene_builder.h>
 
 using namespace mesowall;
 using namespace mesowall::compare;
@@ -19,8 +22,8 @@ namespace {
 void check_against_reference(const std::string& name) {
   const Case c = load_case(name);
   const Model reference = dpd_reference(c);
-  ASSERT_GT(c.matrix.curvature_difference_stiffness, 0.0)
-      << name << ": the case should enable the curvature-difference stabiliser";
+  ASSERT_GT(dpd::select_terms(c.to_scene_config()).curvature_difference_stiffness, 0.0)
+      << name << ": the default should enable the curvature-difference stabiliser";
   EXPECT_EQ(c.fibres.end_rows, dpd::FibreConfig::EndRows::cut) << name;
   ASSERT_EQ(c.matrix.bending_stiffness, 0.0) << name << ": no hinge bending (it biases lambda_z)";
   const ModelResult dpd = run_ok(c, Model::dpd), ref = run_ok(c, reference);
@@ -50,11 +53,11 @@ TEST(VerifyDpdTubeA40A50, Alpha50WlcPowWithinTheGoalsOfItsCauchyBornMembrane) {
 }
 
 TEST(VerifyDpdTubeA40A50, StabiliserLeavesTheStableAlpha30TubeUnchanged) {
-  Case plain = load_case("tube_a30_neo_hookean");
-  ASSERT_EQ(plain.matrix.curvature_difference_stiffness, 0.0);
-  Case stabilised = plain;
-  stabilised.matrix.curvature_difference_stiffness =
-      load_case("tube_a40_neo_hookean").matrix.curvature_difference_stiffness;
+  // the shipped case has the default stabiliser; the same tube without it is stable too
+  const Case stabilised = load_case("tube_a30_neo_hookean");
+  ASSERT_GT(dpd::select_terms(stabilised.to_scene_config()).curvature_difference_stiffness, 0.0);
+  Case plain = stabilised;
+  plain.matrix.curvature_difference_stiffness = 0.0;
   const ModelResult a = run_ok(plain, Model::dpd), b = run_ok(stabilised, Model::dpd);
   const double d_theta = max_relative(b.table, a.table, "lambda_theta");
   const double d_z = max_relative(b.table, a.table, "lambda_z");

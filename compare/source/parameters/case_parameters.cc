@@ -87,9 +87,10 @@ void entries_of(Entries& e, dpd::MatrixConfig& m, const MatrixPlacement& where) 
              "stabilising hinge bending D of the matrix surface (not in the paper; 0: term "
              "absent; docs/dpd-engine.md)");
   e.quantity("matrix curvature difference stiffness", m.curvature_difference_stiffness,
-             QuantityPattern(Dim::energy, 0, inf, true), "0",
+             QuantityPattern(Dim::energy, 0, inf, true, "default"), -1.0, "default",
              "stabiliser D against wrinkling of the matrix surface that leaves homogeneous states "
-             "untouched (not in the paper; 0: term absent; docs/dpd-engine.md)");
+             "untouched (not in the paper; 0: term absent; default: 250 mu0 H l0^2 on tubes with "
+             "fibres, absent otherwise; docs/dpd-engine.md)");
 }
 
 void entries_of(Entries& e, dpd::FibreConfig& f) {
@@ -116,7 +117,7 @@ void entries_of(Entries& e, dpd::FibreConfig& f) {
              "default", "fibre-matrix binding; default 1e4 mu0 H");
   e.selection<R>("fibre end rows", f.end_rows,
                  {{"end planes", R::on_end_planes}, {"lattice", R::lattice}, {"cut", R::cut}},
-                 "end planes",
+                 "cut",
                  "tube: first and last fibre rows moved onto the end planes, kept at their lattice "
                  "positions inside the tube, or kept there with every fibre continued to the end "
                  "plane (cut; docs/meshes.md)");
@@ -156,8 +157,9 @@ void entries_of(Entries& e, ContinuumConfig& c) {
   e.section("continuum", fe);
   e.integer("fe refinement", c.fe_refinement, 0, 6, "0", "global refinements of the FE mesh");
   e.integer("fe degree", c.fe_degree, 1, 4, "2", "FE polynomial degree");
-  e.quantity("fe bulk ratio", c.fe_bulk_ratio, QuantityPattern(Dim::none, 1, inf), "1000",
-             "K / mu0 of the volumetric penalty (>= 1000)");
+  e.quantity("fe bulk ratio", c.fe_bulk_ratio, QuantityPattern(Dim::none, 1, inf), "1e5",
+             "K / mu0 of the volumetric penalty (>= 1000; the default makes the volumetric "
+             "error negligible)");
   e.integer("fe axial cells", c.fe_n_axial_cells, 1, 1000, "1",
             "coarse FE cells along the axis / y");
   e.integer("fe radial cells", c.fe_n_radial_cells, 1, 1000, "2",

@@ -17,10 +17,29 @@ struct TermSelection {
   bool luminal_pressure = false; ///< tube with a non-zero pressure somewhere on the load path
   bool edge_forces = false;      ///< sheet edge loads / tube axial force on the load path
   bool matrix_bending = false;   ///< matrix.bending_stiffness > 0
-  bool matrix_curvature_difference = false; ///< matrix.curvature_difference_stiffness > 0
+  bool matrix_curvature_difference = false; ///< resolved stiffness > 0
   double k_a = 0.0;              ///< resolved (k_a < 0: mu0)
+  /// Resolved stiffness of the matrix curvature-difference stabiliser (mN mm): the config's
+  /// value, or for a negative value default_curvature_difference_stiffness().
+  double curvature_difference_stiffness = 0.0;
   double k_mf = 0.0;             ///< resolved (k_mf < 0: 1e4 mu0 H)
 };
+
+/// Ratio c of the default stabiliser stiffness D = c mu0 H l0^2 (default_curvature_difference_
+/// stiffness()).
+constexpr double curvature_difference_ratio = 250.0;
+
+/// Default stiffness D of the matrix curvature-difference stabiliser (mN mm), sized from the
+/// material and the mesh: D = c mu0 H l0^2 with c = curvature_difference_ratio and l0 the
+/// requested level-0 matrix edge (geometry.l0, not divided by 2^refinement, so that every level of
+/// a refinement study carries the same D and the term's contribution vanishes as O(l^2) where the
+/// deformation is not homogeneous). Why this size: a matrix node between off-node fibre particles
+/// that leaves the surface by w releases about N w^2 of membrane compression N ~ mu0 H lambda_3^2
+/// and costs about D (w / l0)^2 per translated-edge pair, so D must exceed a few N l0^2; c = 250
+/// leaves a margin of ~60 at lambda_3 = 2 (docs/dpd-engine.md). Zero without fibres (nothing to
+/// stabilise against) and on sheets (in-plane loads keep the flat state an exact equilibrium by
+/// symmetry, and the term's Hessian would multiply the sheet's Newton cost by ~6).
+double default_curvature_difference_stiffness(const SceneConfig& config);
 
 /// Resolves the term selection and default coefficients of a config.
 TermSelection select_terms(const SceneConfig& config);

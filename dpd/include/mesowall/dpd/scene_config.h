@@ -23,7 +23,8 @@ struct MatrixConfig {
   /// the paper); 0: the term is absent.
   double bending_stiffness = 0.0;
   /// Stiffness D of the matrix curvature-difference stabiliser (mN mm;
-  /// MatrixCurvatureDifference, not in the paper: no effect on homogeneous states); 0: absent.
+  /// MatrixCurvatureDifference, not in the paper: no effect on homogeneous states); 0: absent;
+  /// negative: sized from the material and the mesh (default_curvature_difference_stiffness()).
   double curvature_difference_stiffness = 0.0;
 };
 
