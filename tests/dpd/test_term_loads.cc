@@ -83,6 +83,47 @@ TEST(TermPressure, OpenTubeResultantsAndEffectivePressure) {
   EXPECT_NEAR(term.ratio(0), (1.5 * rc - h2 / 2) / (1.5 * rc), 1e-13);
 }
 
+TEST(TermPressure, FullTangentIsMinusTheForceJacobianWithRefreshedCoefficients) {
+  // The follower load's full tangent includes the derivative of the frozen factor P_eff/P: it
+  // must equal -d f / d x of the forces with the coefficients refreshed at every perturbed state
+  // (central differences), and its symmetric part must be add_hessian().
+  const WallMesh m = make_prism_tube(9, 4, 1.2, 0.5, 0.3);
+  LuminalPressure term(m, 7.0);
+  Particles pa;
+  pa.resize(m.X0.cols());
+  pa.x = perturbed(1.1 * m.X0, 0.05, 11);
+  term.update_coefficients(pa);
+  const Positions x = pa.x;
+  Triplets t;
+  term.add_full_tangent(x, t);
+  const Eigen::Index n = 3 * x.cols();
+  Eigen::SparseMatrix<double> ks(n, n);
+  ks.setFromTriplets(t.begin(), t.end());
+  const Eigen::MatrixXd k(ks);
+  Eigen::MatrixXd fd(n, n);
+  const double h = 1e-6;
+  for (Eigen::Index j = 0; j < n; ++j) {
+    Positions y = x;
+    y(j % 3, j / 3) += h;
+    pa.x = y;
+    term.update_coefficients(pa);
+    const Positions fp = forces(term, y);
+    y(j % 3, j / 3) -= 2.0 * h;
+    pa.x = y;
+    term.update_coefficients(pa);
+    const Positions fm = forces(term, y);
+    const Positions d = (fm - fp) / (2.0 * h);
+    fd.col(j) = Eigen::Map<const Eigen::VectorXd>(d.data(), n);
+  }
+  pa.x = x;
+  term.update_coefficients(pa);
+  const double scale = k.cwiseAbs().maxCoeff();
+  EXPECT_LT((k - fd).cwiseAbs().maxCoeff(), 1e-6 * scale);
+  // not symmetric, and the frozen-factor part matters (without it the error is O(h/r))
+  EXPECT_GT((k - k.transpose()).cwiseAbs().maxCoeff(), 1e-3 * scale);
+  EXPECT_TRUE(term.has_full_tangent());
+}
+
 TEST(TermEdgeForces, EqualSharesDeadLoadPotential) {
   WallMesh m = make_lattice(5, 4, 1.0, 0.5);
   EdgeForces term(m, {"x_min", "x_max", "y_max"});

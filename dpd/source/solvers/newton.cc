@@ -1,43 +1,15 @@
 #include <mesowall/dpd/solvers/equilibrium.h>
-#include <mesowall/dpd/solvers/sparse_direct.h>
-
-#include <mesowall/dpd/terms/luminal_pressure.h>
-#include <mesowall/dpd/terms/term_geometry.h>
-
-#include <Eigen/OrderingMethods>
-#include <Eigen/SparseCholesky>
+#include <mesowall/dpd/solvers/linear_strategy.h>
 
 #include <algorithm>
 #include <cmath>
-#include <memory>
 #include <iostream>
+#include <memory>
 #include <sstream>
 
 namespace mesowall::dpd {
 
 namespace {
-
-using terms::cross_matrix;
-using terms::push_block;
-
-/// The sparsity pattern of a compressed matrix (outer starts and inner indices). A symbolic
-/// factorization may be reused only for a matrix with exactly this pattern: tension-only fibres
-/// going slack and taut change the pattern without changing the number of non-zeros, and a
-/// factorize() on a stale analysis writes out of bounds.
-struct SparsityPattern {
-  std::vector<int> outer, inner;
-  template <class M> bool matches(const M& a) const {
-    if (outer.size() != static_cast<std::size_t>(a.outerSize() + 1) ||
-        inner.size() != static_cast<std::size_t>(a.nonZeros()))
-      return false;
-    return std::equal(outer.begin(), outer.end(), a.outerIndexPtr()) &&
-           std::equal(inner.begin(), inner.end(), a.innerIndexPtr());
-  }
-  template <class M> void assign(const M& a) {
-    outer.assign(a.outerIndexPtr(), a.outerIndexPtr() + a.outerSize() + 1);
-    inner.assign(a.innerIndexPtr(), a.innerIndexPtr() + a.nonZeros());
-  }
-};
 
 /// Force-residual 2-norm over the free DOFs of f.
 double free_norm(const Positions& f, const Constraints& c) {
@@ -53,123 +25,6 @@ std::string at_iteration(int it, const std::string& what) {
   std::ostringstream s;
   s << "iteration " << it << ": " << what;
   return s.str();
-}
-
-/// Full (non-symmetric) load stiffness K = -df/dx of the luminal pressure face forces
-/// f_i = P g_t/6 N_t on each vertex of a triangle, N_t = (x2 - x1) x (x3 - x1):
-/// df/dx1 = P g/6 [x3 - x2]x, df/dx2 = -P g/6 [x3 - x1]x, df/dx3 = P g/6 [x2 - x1]x, plus the
-/// derivative of the thin-wall factor g_t = (r_t - h_t/2)/r_t = 1 - q_t, q_t = h0A0/(2 A_t r_t)
-/// (h_t = h0 A0/A_t, r_t the centroid distance from the axis), which the term freezes within a
-/// force evaluation: grad_b g = q (grad_b A / A + grad_b r / r), grad_b A = (x_{b+1} - x_{b+2}) x n
-/// / 2, grad_b r = (c_x, c_y, 0) / (3 r). Without it Newton converges only linearly (rate ~0.5 on
-/// the carotid tube, where h/(2 r) reaches 0.16). q_t is recovered from the frozen ratio at x.
-void add_pressure_jacobian(const LuminalPressure& term, const WallMesh& mesh, const Positions& x,
-                           Triplets& t) {
-  const auto& tris = mesh.topology.triangles;
-  for (std::size_t k = 0; k < tris.size(); ++k) {
-    const auto& v = tris[k];
-    const double c = term.pressure() * term.ratio(k) / 6.0;
-    if (term.pressure() == 0.0)
-      continue;
-    const Eigen::Vector3d x1 = x.col(v[0]), x2 = x.col(v[1]), x3 = x.col(v[2]);
-    const Eigen::Matrix3d d[3] = {c * cross_matrix(x3 - x2), -c * cross_matrix(x3 - x1),
-                                  c * cross_matrix(x2 - x1)};
-    // Derivative of the frozen factor.
-    const Eigen::Vector3d N = (x2 - x1).cross(x3 - x1);
-    const double two_a = N.norm();
-    const Eigen::Vector3d cen = (x1 + x2 + x3) / 3.0;
-    const double r = std::hypot(cen.x(), cen.y());
-    const double q = 1.0 - term.ratio(k);
-    Eigen::Vector3d grad_g[3];
-    const bool with_g = q != 0.0 && two_a > 0.0 && r > 0.0;
-    if (with_g) {
-      const Eigen::Vector3d n = N / two_a;
-      const double area = 0.5 * two_a;
-      const Eigen::Vector3d grad_r(cen.x() / (3.0 * r), cen.y() / (3.0 * r), 0.0);
-      const Eigen::Vector3d xs[3] = {x1, x2, x3};
-      for (int b = 0; b < 3; ++b) {
-        const Eigen::Vector3d grad_a = 0.5 * (xs[(b + 1) % 3] - xs[(b + 2) % 3]).cross(n);
-        grad_g[b] = q * (grad_a / area + grad_r / r);
-      }
-    }
-    const double p6 = term.pressure() / 6.0;
-    for (int a = 0; a < 3; ++a)     // force on vertex a (the same for all three)
-      for (int b = 0; b < 3; ++b) { // derivative with respect to vertex b
-        Eigen::Matrix3d kblk = -d[b];
-        if (with_g)
-          kblk -= p6 * N * grad_g[b].transpose();
-        push_block(t, v[a], v[b], kblk);
-      }
-  }
-}
-
-/// Restarted GMRES(restart) with right preconditioning for A x = b: A(v, out) sets out = A v,
-/// M.solve(v) applies the preconditioner. Starts from x = M^-1 b. Returns true when the true
-/// residual |b - A x| <= tol |b| within max_it iterations (n_it: the iterations taken).
-template <class Op, class Preconditioner>
-bool gmres(const Op& A, const Preconditioner& M, const Eigen::VectorXd& b, Eigen::VectorXd& x,
-           double tol, int max_it, int restart, int* n_it) {
-  const Eigen::Index n = b.size();
-  const double bn = b.norm();
-  *n_it = 0;
-  if (bn == 0.0) {
-    x.setZero(n);
-    return true;
-  }
-  x = M.solve(b);
-  if (!x.allFinite())
-    return false;
-  Eigen::MatrixXd V(n, restart + 1), H = Eigen::MatrixXd::Zero(restart + 1, restart);
-  Eigen::VectorXd g(restart + 1), cs(restart), sn(restart), r(n), w(n);
-  for (;;) {
-    A(x, r);
-    r = b - r;
-    const double beta = r.norm();
-    if (!std::isfinite(beta))
-      return false;
-    if (beta <= tol * bn)
-      return true;
-    if (*n_it >= max_it)
-      return false;
-    V.col(0) = r / beta;
-    g.setZero();
-    g(0) = beta;
-    H.setZero();
-    int k = 0;
-    while (k < restart && *n_it < max_it) {
-      A(M.solve(V.col(k)), w);
-      for (int j = 0; j <= k; ++j) { // modified Gram-Schmidt
-        H(j, k) = V.col(j).dot(w);
-        w -= H(j, k) * V.col(j);
-      }
-      const double h_next = w.norm();
-      if (!std::isfinite(h_next))
-        return false;
-      for (int j = 0; j < k; ++j) { // previous Givens rotations
-        const double a = H(j, k), c = H(j + 1, k);
-        H(j, k) = cs(j) * a + sn(j) * c;
-        H(j + 1, k) = -sn(j) * a + cs(j) * c;
-      }
-      const double d = std::hypot(H(k, k), h_next);
-      if (d == 0.0)
-        return false;
-      cs(k) = H(k, k) / d;
-      sn(k) = h_next / d;
-      H(k, k) = d;
-      g(k + 1) = -sn(k) * g(k);
-      g(k) = cs(k) * g(k);
-      ++k;
-      ++*n_it;
-      if (h_next == 0.0 || std::abs(g(k)) <= tol * bn)
-        break;
-      V.col(k) = w / h_next;
-    }
-    const Eigen::VectorXd y =
-        H.topLeftCorner(k, k).triangularView<Eigen::Upper>().solve(g.head(k));
-    x += M.solve(V.leftCols(k) * y);
-    if (!x.allFinite())
-      return false;
-  }
 }
 
 /// Assembles triplets into a compressed matrix. When the (row, col) sequence is the one of the
@@ -218,10 +73,11 @@ class TripletAssembler {
 /// Kc v = -(F(x; c(x + e v)) - F(x; c(x - e v))) / (2 e) (central difference; the forces are
 /// linear in the coefficients, so the error is O(e^2) in c'''). Only the terms whose forces
 /// change when their coefficients are refreshed at a perturbed state take part (found once per
-/// solve); the luminal pressure's frozen factor is in add_pressure_jacobian() instead.
+/// solve); a term with a full tangent (ForceTerm::add_full_tangent, the luminal pressure)
+/// has the derivative of its frozen coefficients in it instead.
 class CoefficientCoupling {
  public:
-  CoefficientCoupling(Scene& scene, const std::vector<int>& dof_of_free, bool skip_pressure)
+  CoefficientCoupling(Scene& scene, const std::vector<int>& dof_of_free, bool skip_full_tangents)
       : scene_(scene)
       , dof_of_free_(dof_of_free)
       , tmp_(scene.particles) {
@@ -238,7 +94,7 @@ class CoefficientCoupling {
     set_state(dxp, 1.0);
     Positions f0(3, n), f1(3, n);
     for (const auto& term : scene.terms) {
-      if (n == 0 || (skip_pressure && dynamic_cast<const LuminalPressure*>(term.get())))
+      if (n == 0 || (skip_full_tangents && term->has_full_tangent()))
         continue;
       f0.setZero();
       term->add_forces(x, f0);
@@ -303,360 +159,352 @@ class CoefficientCoupling {
   Positions f_plus_, f_minus_, dir_;
 };
 
-} // namespace
-
-struct NewtonSolver::Factorization {
-  explicit Factorization(SolverConfig::LinearSolver kind)
-      : kept(make_sparse_factorization(kind)) {}
-  /// The factorization of the options' kind; an inexact one (the symmetric part's Cholesky) is
-  /// backed by an exact LU where GMRES fails with it.
-  std::unique_ptr<SparseFactorization> kept;
-  std::unique_ptr<SparseFactorization> exact_lu; // created on first need
-  SparseFactorization* current = nullptr;       // the one GMRES is preconditioned with
-  SparsityPattern pattern, exact_pattern;       // of the last analyze() of each
-  bool kept_analyzed = false, exact_analyzed = false;
-  bool valid = false;        // current is a successful factorization of dimension dof_of_free
-  bool stale = false;        // GMRES needed many iterations with it: refactor at the next use
-  std::vector<int> dof_of_free; // the free DOFs it was computed for
+/// The outcome of a line search: the accepted step length, or why the last trial was refused.
+struct LineSearch {
+  bool accepted = false;
+  double alpha = 1.0;
+  std::string last_reject;
 };
 
-namespace {
-/// Analyzes (if the pattern changed) and factorizes k with f; false if the factorization failed.
-template <class M>
-bool refactor(SparseFactorization& f, SparsityPattern& pattern, bool& analyzed, const M& k) {
-  if (!analyzed || !pattern.matches(k)) {
-    f.analyze(k);
-    analyzed = true;
-    pattern.assign(k);
-  }
-  return f.factorize(k);
-}
-} // namespace
-
-SolveReport NewtonSolver::solve(Scene& scene, const Constraints& constraints) {
-  using SpMat = Eigen::SparseMatrix<double>;
-  if (!factorization_)
-    factorization_ = std::make_shared<Factorization>(options_.linear_solver);
-  Factorization& fac = *factorization_;
-  SolveReport report;
-  Particles& p = scene.particles;
-  const Eigen::Index n = p.size();
-  const int n_dof = static_cast<int>(3 * n);
-
-  // Free-DOF numbering.
-  std::vector<int> free_index(static_cast<std::size_t>(n_dof), -1);
-  std::vector<int> dof_of_free;
-  for (int k = 0; k < n_dof; ++k)
-    if (!constraints.fixed[static_cast<std::size_t>(k)]) {
-      free_index[static_cast<std::size_t>(k)] = static_cast<int>(dof_of_free.size());
-      dof_of_free.push_back(k);
-    }
-  const int n_free = static_cast<int>(dof_of_free.size());
-
-  scene.update_state();
-  double energy = scene.compute_forces();
-  Residual res = measure_residual(scene, constraints);
-  const double initial = res.relative;
-  auto fill = [&](int it) { report.record(it, res, energy); };
-  fill(0);
-  if (!res.finite || !std::isfinite(energy)) {
-    report.failure = at_iteration(0, diagnose(scene, p.x, &constraints).str());
-    return report;
-  }
-  if (const auto msg = first_check_failure(scene, p.x); !msg.empty()) {
-    report.failure = at_iteration(0, "state outside the domain of term " + msg);
-    return report;
+/// One Newton solve: the free-DOF numbering, the current state (energy, residual), the assembled
+/// tangent, the Levenberg-Marquardt shift and the steps of an iteration as members, in the order
+/// NewtonSolver::solve calls them.
+class NewtonSteps {
+ public:
+  NewtonSteps(Scene& scene, const Constraints& constraints, const EquilibriumOptions& options,
+              LinearStrategy& linear, SolveReport& report)
+      : scene_(scene)
+      , p_(scene.particles)
+      , constraints_(constraints)
+      , options_(options)
+      , linear_(linear)
+      , report_(report) {
+    number_free_dofs();
   }
 
-  CoefficientCoupling coupling(scene, dof_of_free, options_.full_pressure_jacobian);
-  Triplets triplets;
-  Triplets reduced;
-  TripletAssembler assembler;
-  SpMat K(n_free, n_free), Ks(n_free, n_free), shift(n_free, n_free);
-  shift.setIdentity();
-  Eigen::SimplicialLDLT<SpMat> ldlt;
-  Eigen::VectorXd rhs(n_free), dx(n_free);
-  Positions x0(3, n), ftrial(3, n), x_trial(3, n);
-  double mu = 0.0; // Levenberg-Marquardt shift, kept between iterations and relaxed on success
-  bool analyzed = false;
-  bool force_shift = false; // the last exact Newton step failed its line search
-  int n_retries = 0;
-  int n_short = 0; // accepted steps shorter than 1/50 in a row (stagnation shift)
-  SparsityPattern last_pattern;
+  /// Refreshes the coefficients, evaluates forces, energy and residual at the current positions
+  /// and records them as iteration `it`. False (report.failure set) on a non-finite state.
+  bool evaluate(int it) {
+    scene_.update_state();
+    energy_ = scene_.compute_forces();
+    res_ = measure_residual(scene_, constraints_);
+    report_.record(it, res_, energy_);
+    if (it > 0 && options_.verbose)
+      std::cerr << "  newton " << it << ": residual " << res_.relative << " (max |f| "
+                << res_.max_free_force << " mN at particle " << res_.worst_particle << "), step "
+                << alpha_ << ", shift " << mu_ << "\n";
+    if (!res_.finite || !std::isfinite(energy_))
+      return fail(it, diagnose(scene_, p_.x, &constraints_).str());
+    return true;
+  }
 
-  for (int it = 1; it <= options_.max_iterations; ++it) {
-    if (res.relative <= options_.tolerance) {
-      report.converged = true;
-      return report;
-    }
-    // Hessian of the free DOFs.
-    triplets.clear();
-    bool symmetric = true;
-    for (const auto& term : scene.terms) {
-      if (const auto* lp = dynamic_cast<const LuminalPressure*>(term.get());
-          lp && options_.full_pressure_jacobian) {
-        add_pressure_jacobian(*lp, scene.mesh, p.x, triplets);
-        symmetric = false;
+  /// The initial state: evaluated, inside every term's domain; then the coefficient coupling and
+  /// the work arrays. False (report.failure set) if the solve cannot start.
+  bool start() {
+    if (!evaluate(0))
+      return false;
+    initial_ = res_.relative;
+    if (const auto msg = first_check_failure(scene_, p_.x); !msg.empty())
+      return fail(0, "state outside the domain of term " + msg);
+    coupling_ = std::make_unique<CoefficientCoupling>(scene_, dof_of_free_,
+                                                      options_.full_load_tangents);
+    const Eigen::Index n = p_.size();
+    k_.resize(n_free_, n_free_);
+    ks_.resize(n_free_, n_free_);
+    shift_.resize(n_free_, n_free_);
+    shift_.setIdentity();
+    rhs_.resize(n_free_);
+    dx_.resize(n_free_);
+    x0_.resize(3, n);
+    ftrial_.resize(3, n);
+    x_trial_.resize(3, n);
+    return true;
+  }
+
+  bool converged() const { return res_.relative <= options_.tolerance; }
+
+  /// K: every term's tangent over the free DOFs (its full tangent where it has one and the
+  /// options ask for it, else its Hessian), with an explicit zero diagonal; the right-hand side
+  /// (the free forces) and the scale of the diagonal.
+  void assemble_tangent() {
+    triplets_.clear();
+    symmetric_ = true;
+    for (const auto& term : scene_.terms) {
+      if (options_.full_load_tangents && term->has_full_tangent()) {
+        term->add_full_tangent(p_.x, triplets_);
+        symmetric_ = false;
       } else if (term->has_hessian()) {
-        term->add_hessian(p.x, triplets);
+        term->add_hessian(p_.x, triplets_);
       }
     }
-    reduced.clear();
-    reduced.reserve(triplets.size() + static_cast<std::size_t>(n_free));
-    for (const auto& t : triplets) {
-      const int r = free_index[static_cast<std::size_t>(t.row())];
-      const int c = free_index[static_cast<std::size_t>(t.col())];
+    reduced_.clear();
+    reduced_.reserve(triplets_.size() + static_cast<std::size_t>(n_free_));
+    for (const auto& t : triplets_) {
+      const int r = free_index_[static_cast<std::size_t>(t.row())];
+      const int c = free_index_[static_cast<std::size_t>(t.col())];
       if (r >= 0 && c >= 0)
-        reduced.emplace_back(r, c, t.value());
+        reduced_.emplace_back(r, c, t.value());
     }
-    for (int k = 0; k < n_free; ++k)
-      reduced.emplace_back(k, k, 0.0);
-    assembler.assemble(reduced, K);
-    double diag_scale = 0.0;
-    for (int k = 0; k < n_free; ++k)
-      diag_scale = std::max(diag_scale, std::abs(K.coeff(k, k)));
-    if (!(diag_scale > 0.0) || !std::isfinite(diag_scale))
-      diag_scale = 1.0;
-    for (int k = 0; k < n_free; ++k)
-      rhs[k] = p.f.data()[dof_of_free[static_cast<std::size_t>(k)]];
+    for (int k = 0; k < n_free_; ++k)
+      reduced_.emplace_back(k, k, 0.0);
+    assembler_.assemble(reduced_, k_);
+    diag_scale_ = 0.0;
+    for (int k = 0; k < n_free_; ++k)
+      diag_scale_ = std::max(diag_scale_, std::abs(k_.coeff(k, k)));
+    if (!(diag_scale_ > 0.0) || !std::isfinite(diag_scale_))
+      diag_scale_ = 1.0;
+    for (int k = 0; k < n_free_; ++k)
+      rhs_[k] = p_.f.data()[dof_of_free_[static_cast<std::size_t>(k)]];
+  }
 
-    // Newton direction. First the unshifted tangent (the exact Newton step, which also converges
-    // to equilibria that are saddles of the energy, e.g. the unwrinkled open tube whose matrix is
-    // in axial compression); if that fails (singular, or its line search fails) the smallest
-    // Levenberg-Marquardt shift that gives a positive definite matrix.
-    bool factored = false;
-    // Inexact Newton: the linear residual is a fraction of the force residual (forcing term
-    // min(1e-4, 0.1 r), r the relative force residual), which keeps the convergence quadratic;
-    // the stopping test is on the true force residual as before.
-    const double linear_tolerance = std::clamp(0.1 * res.relative, 1e-12, 1e-4);
-    bool plain = options_.allow_saddle && mu == 0.0 && !force_shift;
-    for (int attempt = 0; attempt < 30; ++attempt) {
-      Ks = mu > 0.0 ? SpMat(K + mu * shift) : K;
-      // The full tangent: Ks plus the coefficient coupling (matrix-free).
-      const auto apply_k = [&](const Eigen::VectorXd& v, Eigen::VectorXd& out) {
-        out.noalias() = Ks * v;
-        if (coupling.active())
-          coupling.add(v, out);
-      };
-      // With the coupling, the direction from a factorization of Ks alone is refined by GMRES on
-      // the full tangent (that factorization as preconditioner); if GMRES fails, the frozen-
-      // coefficient direction is kept (the behaviour without the coupling).
-      const auto refine = [&](const auto& factorization) {
-        if (!coupling.active())
-          return;
-        Eigen::VectorXd d;
-        int n_it = 0;
-        if (gmres(apply_k, factorization, rhs, d, linear_tolerance, 30, 30, &n_it) &&
-            (plain || d.dot(rhs) > 0.0))
-          dx = d;
-        report.n_linear_iterations += n_it;
-      };
-      if (!symmetric) {
-        // Non-symmetric tangent (follower pressure): GMRES on the current tangent preconditioned
-        // by the last sparse LU (kept across iterations and load steps, refreshed when GMRES
-        // needs many iterations); if that fails, a fresh LU of the current tangent, whose solve
-        // is the step. Refactorizing every iteration (SparseLU) or BiCGSTAB preconditioned by the
-        // LDLT of the symmetric part (which broke down at the first iteration of most load steps)
-        // cost 5-10x more on the table-1 tube (docs/dpd-quasi-static.md "Speed").
-        Ks.makeCompressed();
-        bool ok = false;
-        if (fac.valid && !fac.stale && fac.dof_of_free == dof_of_free) {
-          int n_it = 0;
-          ok = gmres(apply_k, *fac.current, rhs, dx, linear_tolerance, 20, 20, &n_it) &&
-               (plain || dx.dot(rhs) > 0.0);
-          report.n_linear_iterations += n_it;
-          if (n_it > 12)
-            fac.stale = true;
-        }
-        if (!ok && !fac.kept->exact()) {
-          // A fresh factorization of the symmetric part, then GMRES on the tangent with it.
-          fac.valid = refactor(*fac.kept, fac.pattern, fac.kept_analyzed, Ks);
-          ++report.n_factorizations;
-          fac.current = fac.kept.get();
-          fac.stale = false;
-          fac.dof_of_free = dof_of_free;
-          if (fac.valid) {
-            int n_it = 0;
-            ok = gmres(apply_k, *fac.current, rhs, dx, linear_tolerance, 40, 40, &n_it) &&
-                 (plain || dx.dot(rhs) > 0.0);
-            report.n_linear_iterations += n_it;
-            if (n_it > 12)
-              fac.stale = true;
-          }
-        }
-        if (!ok) {
-          // A fresh exact LU of the tangent, whose solve is the step.
-          SparseFactorization* lu = fac.kept.get();
-          SparsityPattern* pattern = &fac.pattern;
-          bool* analyzed_lu = &fac.kept_analyzed;
-          if (!lu->exact()) {
-            if (!fac.exact_lu)
-              fac.exact_lu = make_sparse_factorization(SolverConfig::LinearSolver::umfpack);
-            lu = fac.exact_lu.get();
-            pattern = &fac.exact_pattern;
-            analyzed_lu = &fac.exact_analyzed;
-          }
-          fac.valid = refactor(*lu, *pattern, *analyzed_lu, Ks);
-          ++report.n_factorizations;
-          fac.current = lu;
-          fac.stale = false;
-          fac.dof_of_free = dof_of_free;
-          if (fac.valid) {
-            dx = lu->solve(rhs);
-            ok = dx.allFinite() && (plain || dx.dot(rhs) > 0.0);
-            if (ok)
-              refine(*lu);
-          }
-        }
-        if (ok) {
-          factored = true;
-          break;
-        }
-        plain = false;
-        mu = mu > 0.0 ? 10.0 * mu : 1e-10 * diag_scale;
-        continue;
+  /// The Newton direction. First the unshifted tangent (the exact Newton step, which also
+  /// converges to equilibria that are saddles of the energy, e.g. the unwrinkled open tube whose
+  /// matrix is in axial compression); if the linear strategy cannot solve it (or its line search
+  /// failed), the smallest Levenberg-Marquardt shift mu I, raised tenfold from 1e-10 of the
+  /// diagonal, with which it finds a descent direction. Inexact Newton: the linear residual is a
+  /// fraction of the force residual (forcing term min(1e-4, 0.1 r)), which keeps the convergence
+  /// quadratic. False: no shift in 30 tries worked.
+  bool find_direction() {
+    LinearSystem system;
+    system.matrix = &ks_;
+    system.rhs = &rhs_;
+    system.coupled = coupling_->active();
+    system.symmetric = symmetric_;
+    system.diag_scale = diag_scale_;
+    system.tolerance = std::clamp(0.1 * res_.relative, 1e-12, 1e-4);
+    system.dof_of_free = &dof_of_free_;
+    system.apply_tangent = [this](const Eigen::VectorXd& v, Eigen::VectorXd& out) {
+      out.noalias() = ks_ * v;
+      if (coupling_->active())
+        coupling_->add(v, out);
+    };
+    plain_ = options_.allow_saddle && mu_ == 0.0 && !force_shift_;
+    force_shift_ = false;
+    LinearStats stats;
+    bool found = false;
+    for (int attempt = 0; attempt < 30 && !found; ++attempt) {
+      ks_ = mu_ > 0.0 ? SpMat(k_ + mu_ * shift_) : k_;
+      ks_.makeCompressed();
+      system.allow_indefinite = plain_;
+      found = linear_.solve(system, dx_, stats);
+      if (!found) {
+        plain_ = false;
+        raise_shift();
       }
-      Ks.makeCompressed();
-      if (!analyzed || !last_pattern.matches(Ks)) {
-        ldlt.analyzePattern(Ks);
-        analyzed = true;
-        last_pattern.assign(Ks);
-      }
-      ldlt.factorize(Ks);
-      ++report.n_factorizations;
-      if (ldlt.info() == Eigen::Success &&
-          (plain ? ldlt.vectorD().cwiseAbs().minCoeff() > 1e-14 * diag_scale
-                 : ldlt.vectorD().minCoeff() > 0.0)) {
-        dx = ldlt.solve(rhs);
-        if (dx.allFinite() && (plain || dx.dot(rhs) > 0.0)) {
-          refine(ldlt);
-          factored = true;
-          break;
-        }
-      }
-      plain = false;
-      mu = mu > 0.0 ? 10.0 * mu : 1e-10 * diag_scale;
     }
-    force_shift = false;
-    if (!factored) {
-      report.failure =
-          at_iteration(it, "no positive definite shifted Hessian (mu = " + std::to_string(mu) +
-                               "); " + diagnose(scene, p.x, &constraints).str());
-      return report;
-    }
+    report_.n_factorizations += stats.n_factorizations;
+    report_.n_linear_iterations += stats.n_iterations;
+    return found;
+  }
 
-    // Backtracking line search: Armijo on the energy at frozen coefficients (conservative scenes)
-    // or a decrease of the force residual; with the coefficient coupling the residual of a trial
-    // point is taken with its coefficients refreshed (the residual Newton is solving for).
+  /// Backtracking line search along dx: Armijo on the energy at frozen coefficients (conservative
+  /// scenes) or a decrease of the force residual; with the coefficient coupling the residual of a
+  /// trial point is taken with its coefficients refreshed (the residual Newton is solving for).
+  /// A trial must pass every term's check() and have a finite energy. Refused: the positions
+  /// (and coefficients) of the start.
+  LineSearch line_search() {
+    LineSearch ls;
     bool refreshed = false; // coefficients are those of a trial point, not of x0
-    x0 = p.x;
-    const double slope = dx.dot(rhs); // -dE/dalpha at alpha = 0
-    const double r0 = free_norm(p.f, constraints);
-    double alpha = 1.0;
-    bool accepted = false;
-    std::string last_reject;
-    for (int ls = 0; ls < 40; ++ls, alpha *= 0.5) {
-      p.x = x0;
-      for (int k = 0; k < n_free; ++k)
-        p.x.data()[dof_of_free[static_cast<std::size_t>(k)]] += alpha * dx[k];
-      const std::string bad = first_check_failure(scene, p.x);
+    x0_ = p_.x;
+    const double slope = dx_.dot(rhs_); // -dE/dalpha at alpha = 0
+    const double r0 = free_norm(p_.f, constraints_);
+    for (int k = 0; k < 40; ++k, ls.alpha *= 0.5) {
+      set_trial(ls.alpha);
+      const std::string bad = first_check_failure(scene_, p_.x);
       if (!bad.empty()) {
-        last_reject = "check: " + bad;
+        ls.last_reject = "check: " + bad;
         continue;
       }
       if (refreshed) { // back to the coefficients of x0 for the energy test
-        std::swap(p.x, x_trial);
-        p.x = x0;
-        scene.update_state();
-        std::swap(p.x, x_trial);
+        std::swap(p_.x, x_trial_);
+        p_.x = x0_;
+        scene_.update_state();
+        std::swap(p_.x, x_trial_);
         refreshed = false;
       }
-      const double e = scene.energy(p.x);
+      const double e = scene_.energy(p_.x);
       if (!std::isfinite(e)) {
-        last_reject = "non-finite energy";
+        ls.last_reject = "non-finite energy";
         continue;
       }
-      if (scene.conservative && slope > 0.0 && e <= energy - 1e-4 * alpha * slope) {
-        accepted = true;
-        break;
+      if (scene_.conservative && slope > 0.0 && e <= energy_ - 1e-4 * ls.alpha * slope) {
+        ls.accepted = true;
+        return ls;
       }
-      if (coupling.active()) {
-        scene.update_state();
+      if (coupling_->active()) {
+        scene_.update_state();
         refreshed = true;
       }
-      ftrial.setZero();
-      for (const auto& term : scene.terms)
-        term->add_forces(p.x, ftrial);
-      const double rt = free_norm(ftrial, constraints);
-      if (std::isfinite(rt) && rt < (1.0 - 1e-4 * alpha) * r0) {
-        accepted = true;
-        break;
+      if (trial_residual() < (1.0 - 1e-4 * ls.alpha) * r0) {
+        ls.accepted = true;
+        return ls;
       }
-      last_reject = "no decrease of energy or residual";
+      ls.last_reject = "no decrease of energy or residual";
     }
-    if (!accepted && refreshed) {
-      p.x = x0;
-      scene.update_state();
+    p_.x = x0_;
+    if (refreshed)
+      scene_.update_state();
+    return ls;
+  }
+
+  /// True when the refused step was the exact Newton step (then the iteration is retried
+  /// shifted).
+  bool step_was_exact() const { return plain_; }
+
+  /// Makes the next find_direction() start from a shifted tangent.
+  void retry_shifted() {
+    force_shift_ = true;
+    if (mu_ == 0.0)
+      mu_ = 1e-10 * diag_scale_;
+  }
+
+  /// After an accepted step of length alpha: a full step relaxes the shift tenfold; short steps
+  /// in a row (EquilibriumOptions::stagnation_steps) mean the (exact or lightly shifted) Newton
+  /// direction is poor, and a larger shift turns it toward the steepest descent of the residual.
+  /// A negligible shift becomes zero (the exact step again).
+  void update_shift(double alpha) {
+    alpha_ = alpha;
+    if (alpha == 1.0)
+      mu_ *= 0.1;
+    if (alpha < 0.02) {
+      if (options_.stagnation_steps > 0 && ++n_short_ >= options_.stagnation_steps) {
+        mu_ = std::max(10.0 * mu_, 1e-8 * diag_scale_);
+        n_short_ = 0;
+      }
+    } else {
+      n_short_ = 0;
     }
-    if (!accepted && plain) {
+    if (mu_ < 1e-14 * diag_scale_)
+      mu_ = 0.0;
+  }
+
+  /// True (report.failure set) when the residual grew beyond any hope (1e6 times the initial).
+  bool diverged(int it) {
+    if (res_.relative <= 1e6 * std::max(initial_, options_.tolerance))
+      return false;
+    fail(it, "residual grew to " + std::to_string(res_.relative) + "; " + diagnosis());
+    return true;
+  }
+
+  /// Sets report.failure to "iteration it: what"; returns false.
+  bool fail(int it, const std::string& what) {
+    report_.failure = at_iteration(it, what);
+    return false;
+  }
+
+  double shift() const { return mu_; }
+  double residual() const { return res_.relative; }
+  /// diagnose() of the current state, in one line.
+  std::string diagnosis() const { return diagnose(scene_, p_.x, &constraints_).str(); }
+
+ private:
+  using SpMat = Eigen::SparseMatrix<double>;
+
+  void number_free_dofs() {
+    const int n_dof = static_cast<int>(3 * p_.size());
+    free_index_.assign(static_cast<std::size_t>(n_dof), -1);
+    for (int k = 0; k < n_dof; ++k)
+      if (!constraints_.fixed[static_cast<std::size_t>(k)]) {
+        free_index_[static_cast<std::size_t>(k)] = static_cast<int>(dof_of_free_.size());
+        dof_of_free_.push_back(k);
+      }
+    n_free_ = static_cast<int>(dof_of_free_.size());
+  }
+
+  void raise_shift() { mu_ = mu_ > 0.0 ? 10.0 * mu_ : 1e-10 * diag_scale_; }
+
+  /// positions x0 + alpha dx.
+  void set_trial(double alpha) {
+    p_.x = x0_;
+    for (int k = 0; k < n_free_; ++k)
+      p_.x.data()[dof_of_free_[static_cast<std::size_t>(k)]] += alpha * dx_[k];
+  }
+
+  /// Free-force norm at the trial positions (infinity if not finite).
+  double trial_residual() {
+    ftrial_.setZero();
+    for (const auto& term : scene_.terms)
+      term->add_forces(p_.x, ftrial_);
+    const double rt = free_norm(ftrial_, constraints_);
+    return std::isfinite(rt) ? rt : std::numeric_limits<double>::infinity();
+  }
+
+  Scene& scene_;
+  Particles& p_;
+  const Constraints& constraints_;
+  const EquilibriumOptions& options_;
+  LinearStrategy& linear_;
+  SolveReport& report_;
+
+  std::vector<int> free_index_, dof_of_free_;
+  int n_free_ = 0;
+  double energy_ = 0.0;
+  Residual res_;
+  double initial_ = 0.0;
+  std::unique_ptr<CoefficientCoupling> coupling_;
+  Triplets triplets_, reduced_;
+  TripletAssembler assembler_;
+  SpMat k_, ks_, shift_;
+  double diag_scale_ = 1.0;
+  Eigen::VectorXd rhs_, dx_;
+  Positions x0_, ftrial_, x_trial_;
+  bool symmetric_ = true;
+  double mu_ = 0.0;          // Levenberg-Marquardt shift, kept between iterations
+  double alpha_ = 1.0;       // the last accepted step length
+  bool plain_ = false;       // the direction is the exact (unshifted) Newton step
+  bool force_shift_ = false; // the last exact Newton step failed its line search
+  int n_short_ = 0;          // accepted steps shorter than 1/50 in a row
+};
+
+} // namespace
+
+SolveReport NewtonSolver::solve(Scene& scene, const Constraints& constraints) {
+  if (!linear_)
+    linear_ = make_direct_linear_strategy(options_.linear_solver);
+  SolveReport report;
+  NewtonSteps newton(scene, constraints, options_, *linear_, report);
+  if (!newton.start())
+    return report;
+  int n_retries = 0;
+  for (int it = 1; it <= options_.max_iterations; ++it) {
+    if (newton.converged()) {
+      report.converged = true;
+      return report;
+    }
+    newton.assemble_tangent();
+    if (!newton.find_direction()) {
+      newton.fail(it, "no positive definite shifted Hessian (mu = " +
+                          std::to_string(newton.shift()) + "); " + newton.diagnosis());
+      return report;
+    }
+    const LineSearch ls = newton.line_search();
+    if (!ls.accepted && newton.step_was_exact()) {
       // The exact Newton step did not reduce the residual: retry this iteration shifted.
-      p.x = x0;
-      force_shift = true;
-      if (mu == 0.0)
-        mu = 1e-10 * diag_scale;
+      newton.retry_shifted();
       --it;
       if (++n_retries > options_.max_iterations)
         break;
       continue;
     }
-    if (!accepted) {
-      p.x = x0;
-      report.failure = at_iteration(it, "line search failed (" + last_reject + "); " +
-                                            diagnose(scene, p.x, &constraints).str());
+    if (!ls.accepted) {
+      newton.fail(it, "line search failed (" + ls.last_reject + "); " + newton.diagnosis());
       return report;
     }
-    if (alpha == 1.0)
-      mu *= 0.1;
-    // Stagnation shift (EquilibriumOptions::stagnation_steps): short steps in a row mean the
-    // (exact or lightly shifted) Newton direction is poor; a larger shift turns it toward the
-    // steepest descent of the residual.
-    if (alpha < 0.02) {
-      if (options_.stagnation_steps > 0 && ++n_short >= options_.stagnation_steps) {
-        mu = std::max(10.0 * mu, 1e-8 * diag_scale);
-        n_short = 0;
-      }
-    } else {
-      n_short = 0;
-    }
-    if (mu < 1e-14 * diag_scale)
-      mu = 0.0;
-
-    scene.update_state();
-    energy = scene.compute_forces();
-    res = measure_residual(scene, constraints);
-    fill(it);
-    if (options_.verbose)
-      std::cerr << "  newton " << it << ": residual " << res.relative << " (max |f| "
-                << res.max_free_force << " mN at particle " << res.worst_particle << "), step "
-                << alpha << ", shift " << mu << "\n";
-    if (!res.finite || !std::isfinite(energy)) {
-      report.failure = at_iteration(it, diagnose(scene, p.x, &constraints).str());
+    newton.update_shift(ls.alpha);
+    if (!newton.evaluate(it) || newton.diverged(it))
       return report;
-    }
-    if (res.relative > 1e6 * std::max(initial, options_.tolerance)) {
-      report.failure = at_iteration(it, "residual grew to " + std::to_string(res.relative) + "; " +
-                                            diagnose(scene, p.x, &constraints).str());
-      return report;
-    }
   }
-  if (res.relative <= options_.tolerance) {
+  if (newton.converged()) {
     report.converged = true;
     return report;
   }
-  report.failure = at_iteration(report.iterations,
-                                "not converged (residual " + std::to_string(res.relative) +
-                                    " > tolerance); " + diagnose(scene, p.x, &constraints).str());
+  newton.fail(report.iterations, "not converged (residual " + std::to_string(newton.residual()) +
+                                     " > tolerance); " + newton.diagnosis());
   return report;
+}
+
+void NewtonSolver::set_linear_strategy(std::shared_ptr<LinearStrategy> strategy) {
+  linear_ = std::move(strategy);
 }
 
 std::unique_ptr<EquilibriumSolver> make_equilibrium_solver(const SolverConfig& config) {

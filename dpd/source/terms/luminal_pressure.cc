@@ -159,4 +159,51 @@ void LuminalPressure::add_hessian(const Positions& x, Triplets& hessian) const {
   }
 }
 
+/// Full (non-symmetric) load stiffness K = -df/dx of the face forces f_i = P g_t/6 N_t on each
+/// vertex of a triangle, N_t = (x2 - x1) x (x3 - x1): df/dx1 = P g/6 [x3 - x2]x,
+/// df/dx2 = -P g/6 [x3 - x1]x, df/dx3 = P g/6 [x2 - x1]x, plus the derivative of the thin-wall
+/// factor g_t = (r_t - h_t/2)/r_t = 1 - q_t, q_t = h0A0/(2 A_t r_t) (h_t = h0 A0/A_t, r_t the
+/// centroid distance from the axis), which the term freezes within a force evaluation:
+/// grad_b g = q (grad_b A / A + grad_b r / r), grad_b A = (x_{b+1} - x_{b+2}) x n / 2,
+/// grad_b r = (c_x, c_y, 0) / (3 r). Without it Newton converges only linearly (rate ~0.5 on the
+/// carotid tube, where h/(2 r) reaches 0.16). q_t is recovered from the frozen ratio at x.
+void LuminalPressure::add_full_tangent(const Positions& x, Triplets& t) const {
+  using terms::cross_matrix;
+  for (std::size_t k = 0; k < tri_.size(); ++k) {
+    const auto& v = tri_[k];
+    const double c = p_ * ratio_[k] / 6.0;
+    if (p_ == 0.0)
+      continue;
+    const Vector3d x1 = x.col(v[0]), x2 = x.col(v[1]), x3 = x.col(v[2]);
+    const Eigen::Matrix3d d[3] = {c * cross_matrix(x3 - x2), -c * cross_matrix(x3 - x1),
+                                  c * cross_matrix(x2 - x1)};
+    // Derivative of the frozen factor.
+    const Vector3d N = (x2 - x1).cross(x3 - x1);
+    const double two_a = N.norm();
+    const Vector3d cen = (x1 + x2 + x3) / 3.0;
+    const double r = std::hypot(cen.x(), cen.y());
+    const double q = 1.0 - ratio_[k];
+    Vector3d grad_g[3];
+    const bool with_g = q != 0.0 && two_a > 0.0 && r > 0.0;
+    if (with_g) {
+      const Vector3d n = N / two_a;
+      const double area = 0.5 * two_a;
+      const Vector3d grad_r(cen.x() / (3.0 * r), cen.y() / (3.0 * r), 0.0);
+      const Vector3d xs[3] = {x1, x2, x3};
+      for (int b = 0; b < 3; ++b) {
+        const Vector3d grad_a = 0.5 * (xs[(b + 1) % 3] - xs[(b + 2) % 3]).cross(n);
+        grad_g[b] = q * (grad_a / area + grad_r / r);
+      }
+    }
+    const double p6 = p_ / 6.0;
+    for (int a = 0; a < 3; ++a)     // force on vertex a (the same for all three)
+      for (int b = 0; b < 3; ++b) { // derivative with respect to vertex b
+        Eigen::Matrix3d kblk = -d[b];
+        if (with_g)
+          kblk -= p6 * N * grad_g[b].transpose();
+        terms::push_block(t, v[a], v[b], kblk);
+      }
+  }
+}
+
 } // namespace mesowall::dpd

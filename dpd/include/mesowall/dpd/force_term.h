@@ -61,6 +61,16 @@ class ForceTerm {
   /// Adds the second derivative of energy() (3n x 3n, symmetric) at x as triplets.
   virtual void add_hessian(const Positions& x, Triplets& hessian) const {}
 
+  /// True if add_full_tangent() is implemented: the term is a follower load whose stiffness is
+  /// not symmetric.
+  virtual bool has_full_tangent() const { return false; }
+
+  /// Adds the full tangent -df/dx at x as triplets (not symmetric), including the derivative of
+  /// the coefficients the term freezes in update_coefficients(): Newton takes it instead of
+  /// add_hessian() (which then gives only its symmetric part at frozen coefficients) and leaves
+  /// the term out of its matrix-free coefficient coupling.
+  virtual void add_full_tangent(const Positions& x, Triplets& tangent) const {}
+
   /// True if add_virial() is implemented (internal terms).
   virtual bool has_virial() const { return false; }
 

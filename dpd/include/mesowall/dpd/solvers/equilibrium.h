@@ -1,7 +1,7 @@
 #pragma once
 /// @file equilibrium.h
-/// @brief Quasi-static equilibrium solvers: Newton on the total energy (sparse Hessian, Eigen
-/// SimplicialLDLT, Levenberg-Marquardt shift, backtracking line search) and FIRE (force only).
+/// @brief Quasi-static equilibrium solvers: Newton on the total energy (sparse tangent, a linear
+/// strategy, Levenberg-Marquardt shift, backtracking line search) and FIRE (force only).
 
 #include <mesowall/dpd/scene.h>
 #include <mesowall/dpd/solvers/constraints.h>
@@ -12,6 +12,8 @@
 #include <string>
 
 namespace mesowall::dpd {
+
+class LinearStrategy;
 
 /// Outcome of one equilibrium solve at fixed loads.
 struct SolveReport {
@@ -41,9 +43,10 @@ struct EquilibriumOptions {
   double tolerance = 1e-8; ///< on the relative residual
   int max_iterations = 200;
   bool verbose = false;
-  /// Newton: use the full non-symmetric load stiffness of a LuminalPressure term (GMRES with a
-  /// sparse LU) instead of the symmetric part its add_hessian() gives (SimplicialLDLT).
-  bool full_pressure_jacobian = true;
+  /// Newton: use the full non-symmetric tangent of the terms that have one (a follower load:
+  /// ForceTerm::add_full_tangent, e.g. the luminal pressure) instead of the symmetric part their
+  /// add_hessian() gives; the linear strategy then solves a non-symmetric system.
+  bool full_load_tangents = true;
   /// Newton: take the exact (unshifted) Newton step first, even where the tangent is indefinite,
   /// judging it by the force residual; the Levenberg-Marquardt shift is used only when that step
   /// fails. This converges to equilibria that are saddle points of the energy (docs/
@@ -56,7 +59,8 @@ struct EquilibriumOptions {
   /// tube from the stress-free state: hundreds of iterations at steps of 1e-2..1e-5, no
   /// equilibrium at 2 kPa; docs/dpd-quasi-static.md). 0: never.
   int stagnation_steps = 2;
-  /// Newton: the sparse LU of non-symmetric tangents (solvers/sparse_direct.h).
+  /// Newton: the sparse factorization of non-symmetric tangents inside the default (direct)
+  /// linear strategy (solvers/sparse_direct.h, solvers/linear_strategy.h).
   SolverConfig::LinearSolver linear_solver = SolverConfig::LinearSolver::umfpack;
 };
 
@@ -80,15 +84,12 @@ class EquilibriumSolver {
 };
 
 /// Newton-Raphson on the total energy. Each iteration: refresh coefficients (update_state), sparse
-/// Hessian of the free DOFs from every term with has_hessian() (terms without one contribute
+/// tangent of the free DOFs from every term (its full tangent where it has one and
+/// options.full_load_tangents asks for it, else its Hessian; terms with neither contribute
 /// nothing), plus the derivative of the state-dependent coefficients (matrix-free, central
-/// differences; newton.cc CoefficientCoupling). The follower pressure load stiffness is included
-/// in full (non-symmetric) unless options.full_pressure_jacobian is false (then its symmetric
-/// part). Non-symmetric tangents: GMRES preconditioned by the last sparse LU (SparseDirectLU:
-/// UMFPACK with METIS nested dissection by default), kept across
-/// iterations and solves, a fresh LU when GMRES fails; symmetric ones: SimplicialLDLT (with GMRES
-/// on the coupled tangent when coefficients take part). If the factorization fails or (shifted
-/// case) D has a non-positive entry, a diagonal shift mu I is added and increased tenfold
+/// differences; newton.cc CoefficientCoupling). The linear strategy (linear_strategy.h; by default
+/// make_direct_linear_strategy over the factorization options.linear_solver names) solves for the
+/// direction; if it cannot, a diagonal shift mu I is added and increased tenfold
 /// (Levenberg-Marquardt). Inexact Newton: linear tolerance min(1e-4, 0.1 r). Backtracking line
 /// search: a step length is accepted when every term's check() passes, the energy is finite and
 /// either the energy satisfies Armijo's condition or the force-residual norm decreases.
@@ -97,12 +98,12 @@ class NewtonSolver : public EquilibriumSolver {
   using EquilibriumSolver::EquilibriumSolver;
   std::string name() const override { return "newton"; }
   SolveReport solve(Scene& scene, const Constraints& constraints) override;
+  /// Replaces the linear strategy (kept across solves, with whatever factorizations it holds;
+  /// copies of this solver share it).
+  void set_linear_strategy(std::shared_ptr<LinearStrategy> strategy);
 
  private:
-  /// The last sparse LU of a non-symmetric tangent, kept across iterations and load steps as the
-  /// preconditioner of GMRES on the current tangent (newton.cc).
-  struct Factorization;
-  std::shared_ptr<Factorization> factorization_;
+  std::shared_ptr<LinearStrategy> linear_; ///< made on the first solve if not set
 };
 
 /// FIRE (Bitzek et al. 2006) with semi-implicit Euler steps, coefficient refresh every iteration.

@@ -22,7 +22,8 @@ namespace mesowall::dpd {
 /// Energy: \f$ -\sum_t P_{eff,t} V_t \f$, \f$ V_t = \frac16 x_1\cdot(x_2\times x_3) \f$. It is the
 /// exact work potential of the face forces for a closed surface with uniform P_eff; for an open
 /// tube (or non-uniform P_eff) it is a diagnostic only (the follower load has no potential).
-/// add_hessian() adds the symmetric part of the load stiffness -df/dx.
+/// add_hessian() adds the symmetric part of the load stiffness -df/dx; add_full_tangent() all of
+/// it, with the derivative of the frozen factor P_eff/P.
 class LuminalPressure : public ForceTerm {
  public:
   /// pressure in kPa (= mN/mm^2).
@@ -39,6 +40,8 @@ class LuminalPressure : public ForceTerm {
   double stiffness_bound(const Positions& x) const override;
   bool has_hessian() const override { return true; }
   void add_hessian(const Positions& x, Triplets& hessian) const override;
+  bool has_full_tangent() const override { return true; }
+  void add_full_tangent(const Positions& x, Triplets& tangent) const override;
   bool is_internal() const override { return false; }
 
   /// Sets the luminal pressure P (kPa).
