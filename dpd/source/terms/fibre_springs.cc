@@ -1,6 +1,8 @@
 #include <mesowall/dpd/terms/fibre_springs.h>
 #include <mesowall/dpd/terms/term_geometry.h>
 
+#include "pair_bond_term_impl.h"
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -12,44 +14,84 @@ using Eigen::Vector3d;
 
 namespace {
 
-/// g(s) = e^s for s <= cap, else e^cap (1 + d + d^2/2); returns g, writes g' and g''.
-inline double guarded_exp(double s, double& g1, double& g2) {
+/// The HGO law of one taut bond from lam2 = lambda^2 > 1, its only copy:
+/// U = V0 k1/(2 k2) (g(k2 E^2) - 1), E = lambda^2 - 1, with g(s) = e^s for s <= cap, else
+/// e^cap (1 + d + d^2/2), d = s - cap. Gives c1 = (dU/dl)/l = 2 k1 V0 E g'/l0^2 (no square root:
+/// the force loop passes |d|^2/l0^2), and when asked the energy phi and d2 = d2U/dl2.
+template <bool Energy, bool Second>
+inline void hgo_law(double lam2, double inv_l0, double inv_l0_sq, double v0k1, double k2,
+                    double& phi, double& c1, double& d2) {
   constexpr double cap = FibreSprings::exponent_cap();
-  if (s <= cap) {
-    const double e = std::exp(s);
-    g1 = g2 = e;
-    return e;
-  }
   static const double ec = std::exp(cap);
-  const double d = s - cap;
-  g2 = ec;
-  g1 = ec * (1.0 + d);
-  return ec * (1.0 + d + 0.5 * d * d);
-}
-
-/// phi, phi', phi'' of one bond: U = V0 k1/(2 k2) (g(k2 E^2) - 1), E = lambda^2 - 1 (lambda > 1).
-inline void law(double l, double inv_l0, double v0k1, double k2, double& phi, double& d1,
-                double& d2) {
-  const double lam = l * inv_l0;
-  if (lam <= 1.0) {
-    phi = d1 = d2 = 0.0;
-    return;
-  }
-  const double e = lam * lam - 1.0;
+  const double e = lam2 - 1.0;
   const double s = k2 * e * e;
-  double g1, g2;
-  const double g = guarded_exp(s, g1, g2);
-  // energy: k1 V0/(2 k2) (g - 1); for small s use E^2/2 * expm1(s)/s (exact limit k2 -> 0)
-  if (s <= FibreSprings::exponent_cap())
-    phi = 0.5 * v0k1 * e * e * (s > 1e-300 ? std::expm1(s) / s : 1.0);
-  else
-    phi = 0.5 * v0k1 * (g - 1.0) / k2;
-  const double c = 2.0 * v0k1 * inv_l0; // phi' = c lambda E g'(s)
-  d1 = c * lam * e * g1;
-  d2 = c * inv_l0 * ((e + 2.0 * lam * lam) * g1 + 4.0 * k2 * lam * lam * e * e * g2);
+  const double g1 = s <= cap ? std::exp(s) : ec * (1.0 + (s - cap));
+  c1 = 2.0 * v0k1 * inv_l0_sq * e * g1;
+  if constexpr (Energy) {
+    // k1 V0/(2 k2) (g - 1); for small s E^2/2 * expm1(s)/s (exact limit k2 -> 0)
+    if (s <= cap) {
+      phi = 0.5 * v0k1 * e * e * (s > 1e-300 ? std::expm1(s) / s : 1.0);
+    } else {
+      const double d = s - cap;
+      phi = 0.5 * v0k1 * (ec * (1.0 + d + 0.5 * d * d) - 1.0) / k2;
+    }
+  }
+  if constexpr (Second) {
+    const double g2 = s <= cap ? g1 : ec;
+    const double c = 2.0 * v0k1 * inv_l0;
+    d2 = c * inv_l0 * ((e + 2.0 * lam2) * g1 + 4.0 * k2 * lam2 * e * e * g2);
+  }
 }
 
 } // namespace
+
+PairLawValue FibreLawSet::at_length(std::size_t b, double l) const {
+  const double lam = l * inv_l0[b];
+  if (lam <= 1.0)
+    return {}; // slack: no energy, no force
+  PairLawValue v;
+  hgo_law<true, true>(lam * lam, inv_l0[b], inv_l0_sq[b], v0k1[b], k2[b], v.u, v.d1_over_l, v.d2);
+  v.engaged = true;
+  return v;
+}
+
+bool FibreLawSet::force_over_length(std::size_t b, double rsq, double& c) const {
+  // lambda^2 without a square root; slack bonds cost one product
+  const double lam2 = rsq * inv_l0_sq[b];
+  if (lam2 <= 1.0)
+    return false;
+  double phi, d2;
+  hgo_law<false, false>(lam2, inv_l0[b], inv_l0_sq[b], v0k1[b], k2[b], phi, c, d2);
+  return true;
+}
+
+double FibreLawSet::stiffness(std::size_t b, double l) const {
+  // at max(l, l0) so that a slack bond still reports its tangent stiffness at l0+
+  const double le = std::max(l, l0[b] * (1.0 + 1e-12));
+  const PairLawValue v = at_length(b, le);
+  return std::max(std::abs(v.d2), std::abs(v.d1_over_l * le) / std::max(l, 1e-300));
+}
+
+std::optional<double> FibreLawSet::violation(std::size_t b, double l) const {
+  const double lam = l * inv_l0[b];
+  const double e = lam * lam - 1.0;
+  const double s = lam > 1.0 ? k2[b] * e * e : 0.0;
+  if (!std::isfinite(lam) || s > FibreSprings::exponent_cap())
+    return s;
+  return std::nullopt;
+}
+
+std::string FibreLawSet::describe(std::size_t n_bad, std::size_t b,
+                                  const std::array<int, 2>& pair, double worst, double l) const {
+  std::ostringstream s;
+  s << "fibre_springs: " << n_bad << " bond(s) beyond the exponent cap k2 E^2 > "
+    << FibreSprings::exponent_cap() << " (polynomial continuation active); worst bond " << b
+    << " (family " << family[b] << ", particles " << pair[0] << ", " << pair[1]
+    << ") at stretch " << l * inv_l0[b] << ", k2 E^2 = " << worst;
+  return s.str();
+}
+
+template class PairBondTerm<FibreLawSet>;
 
 FibreSprings::FibreSprings(const WallMesh& mesh, std::vector<FibreLaw> laws) {
   const auto& fam = mesh.topology.fibre_families;
@@ -76,151 +118,31 @@ FibreSprings::FibreSprings(const WallMesh& mesh, std::vector<FibreLaw> laws) {
                                  std::to_string(b) + " has zero rest length");
       const double h0 = 0.5 * (mesh.h0[bd[0]] + mesh.h0[bd[1]]);
       bonds_.push_back({bd[0], bd[1]});
-      family_.push_back(static_cast<int>(fi));
-      l0_.push_back(l0);
-      inv_l0_.push_back(1.0 / l0);
-      v0k1_.push_back(family.d_f0[b] * l0 * h0 * laws[fi].k1);
-      k2_.push_back(laws[fi].k2);
+      law_.family.push_back(static_cast<int>(fi));
+      law_.l0.push_back(l0);
+      law_.inv_l0.push_back(1.0 / l0);
+      law_.inv_l0_sq.push_back(law_.inv_l0.back() * law_.inv_l0.back());
+      law_.v0k1.push_back(family.d_f0[b] * l0 * h0 * laws[fi].k1);
+      law_.k2.push_back(laws[fi].k2);
     }
   }
-  scratch_.assign(static_cast<std::size_t>(n), 0.0);
+  finish_bonds();
 }
 
 void FibreSprings::bond_law(std::size_t b, double l, double& phi, double& d1, double& d2) const {
-  law(l, inv_l0_[b], v0k1_[b], k2_[b], phi, d1, d2);
+  const PairLawValue v = law_.at_length(b, l);
+  phi = v.u;
+  d1 = v.d1_over_l * l;
+  d2 = v.d2;
 }
 
 double FibreSprings::stretch(const Positions& x, std::size_t b) const {
-  return (x.col(bonds_[b][0]) - x.col(bonds_[b][1])).norm() * inv_l0_[b];
+  return (x.col(bonds_[b][0]) - x.col(bonds_[b][1])).norm() * law_.inv_l0[b];
 }
 
 double FibreSprings::tension(const Positions& x, std::size_t b) const {
-  double phi, d1, d2;
-  law((x.col(bonds_[b][0]) - x.col(bonds_[b][1])).norm(), inv_l0_[b], v0k1_[b], k2_[b], phi, d1,
-      d2);
-  return d1;
-}
-
-double FibreSprings::energy(const Positions& x) const {
-  double e = 0.0, phi, d1, d2;
-  for (std::size_t b = 0; b < bonds_.size(); ++b) {
-    const double l = (x.col(bonds_[b][0]) - x.col(bonds_[b][1])).norm();
-    law(l, inv_l0_[b], v0k1_[b], k2_[b], phi, d1, d2);
-    e += phi;
-  }
-  return e;
-}
-
-void FibreSprings::add_forces(const Positions& x, Positions& f) const {
-  constexpr double cap = exponent_cap();
-  static const double ec = std::exp(cap);
-  const double* xp = x.data();
-  double* fp = f.data();
-  const std::array<int, 2>* bd = bonds_.data();
-  const double *il0 = inv_l0_.data(), *v0k1 = v0k1_.data(), *k2 = k2_.data();
-  const std::size_t n_b = bonds_.size();
-  for (std::size_t b = 0; b < n_b; ++b) {
-    const int i = 3 * bd[b][0], j = 3 * bd[b][1];
-    const double dx = xp[i] - xp[j], dy = xp[i + 1] - xp[j + 1], dz = xp[i + 2] - xp[j + 2];
-    // lambda^2 without a square root; slack bonds cost one dot product
-    const double il2 = il0[b] * il0[b];
-    const double lam2 = (dx * dx + dy * dy + dz * dz) * il2;
-    if (lam2 <= 1.0)
-      continue;
-    const double e = lam2 - 1.0, s = k2[b] * e * e;
-    const double g1 = s <= cap ? std::exp(s) : ec * (1.0 + (s - cap));
-    // phi'/l = 2 k1 V0 lambda E g'/(l0 l) = 2 k1 V0 E g' / l0^2
-    const double c = -2.0 * v0k1[b] * il2 * e * g1;
-    fp[i] += c * dx;
-    fp[i + 1] += c * dy;
-    fp[i + 2] += c * dz;
-    fp[j] -= c * dx;
-    fp[j + 1] -= c * dy;
-    fp[j + 2] -= c * dz;
-  }
-}
-
-double FibreSprings::stiffness_bound(const Positions& x) const {
-  std::fill(scratch_.begin(), scratch_.end(), 0.0);
-  double phi, d1, d2;
-  for (std::size_t b = 0; b < bonds_.size(); ++b) {
-    const int i = bonds_[b][0], j = bonds_[b][1];
-    const double l = (x.col(i) - x.col(j)).norm();
-    // evaluate at max(l, l0) so that a slack bond still reports its tangent stiffness at l0+
-    law(std::max(l, l0_[b] * (1.0 + 1e-12)), inv_l0_[b], v0k1_[b], k2_[b], phi, d1, d2);
-    const double k = std::max(std::abs(d2), std::abs(d1) / std::max(l, 1e-300));
-    scratch_[static_cast<std::size_t>(i)] += k;
-    scratch_[static_cast<std::size_t>(j)] += k;
-  }
-  return scratch_.empty() ? 0.0 : *std::max_element(scratch_.begin(), scratch_.end());
-}
-
-void FibreSprings::add_hessian(const Positions& x, Triplets& hessian) const {
-  hessian.reserve(hessian.size() + 36 * bonds_.size());
-  double phi, d1, d2;
-  for (std::size_t b = 0; b < bonds_.size(); ++b) {
-    const int i = bonds_[b][0], j = bonds_[b][1];
-    const Vector3d d = x.col(i) - x.col(j);
-    const double l = d.norm();
-    if (l * inv_l0_[b] <= 1.0)
-      continue;
-    law(l, inv_l0_[b], v0k1_[b], k2_[b], phi, d1, d2);
-    terms::push_pair_hessian(hessian, i, j, d / l, d2, d1 / l);
-  }
-}
-
-void FibreSprings::add_virial(const Positions& x, const Eigen::VectorXd& weight,
-                              Eigen::Matrix3d& virial) const {
-  double phi, d1, d2;
-  for (std::size_t b = 0; b < bonds_.size(); ++b) {
-    const int i = bonds_[b][0], j = bonds_[b][1];
-    const Vector3d d = x.col(i) - x.col(j);
-    const double l = d.norm();
-    if (l * inv_l0_[b] <= 1.0)
-      continue;
-    law(l, inv_l0_[b], v0k1_[b], k2_[b], phi, d1, d2);
-    // (x_i - x_j) f_i^T with f_i = -(phi'/l) d
-    virial -= (0.5 * (weight[i] + weight[j]) * d1 / l) * d * d.transpose();
-  }
-}
-
-void FibreSprings::for_each_element_virial(const Positions& x,
-                                           const ElementVirialSink& sink) const {
-  double phi, d1, d2;
-  for (std::size_t b = 0; b < bonds_.size(); ++b) {
-    const Vector3d d = x.col(bonds_[b][0]) - x.col(bonds_[b][1]);
-    const double l = d.norm();
-    if (l * inv_l0_[b] <= 1.0)
-      continue;
-    law(l, inv_l0_[b], v0k1_[b], k2_[b], phi, d1, d2);
-    sink(bonds_[b].data(), 2, (-d1 / l) * d * d.transpose());
-  }
-}
-
-std::optional<std::string> FibreSprings::check(const Positions& x) const {
-  std::size_t n_bad = 0, first = 0;
-  double worst = 0.0;
-  for (std::size_t b = 0; b < bonds_.size(); ++b) {
-    const Vector3d d = x.col(bonds_[b][0]) - x.col(bonds_[b][1]);
-    const double lam = d.norm() * inv_l0_[b];
-    const double e = lam * lam - 1.0;
-    const double s = lam > 1.0 ? k2_[b] * e * e : 0.0;
-    if (!std::isfinite(lam) || s > exponent_cap()) {
-      if (n_bad == 0 || !(s <= worst)) {
-        first = b;
-        worst = std::isfinite(s) ? s : worst;
-      }
-      ++n_bad;
-    }
-  }
-  if (n_bad == 0)
-    return std::nullopt;
-  std::ostringstream s;
-  s << "fibre_springs: " << n_bad << " bond(s) beyond the exponent cap k2 E^2 > " << exponent_cap()
-    << " (polynomial continuation active); worst bond " << first << " (family " << family_[first]
-    << ", particles " << bonds_[first][0] << ", " << bonds_[first][1] << ") at stretch "
-    << stretch(x, first) << ", k2 E^2 = " << worst;
-  return s.str();
+  const double l = (x.col(bonds_[b][0]) - x.col(bonds_[b][1])).norm();
+  return law_.at_length(b, l).d1_over_l * l;
 }
 
 } // namespace mesowall::dpd

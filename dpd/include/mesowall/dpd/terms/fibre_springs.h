@@ -3,6 +3,7 @@
 /// @brief Collagen fibre springs, eq. 2.11 / A9 (conventions §3 "Fibre springs"), tension only.
 
 #include <mesowall/dpd/force_term.h>
+#include <mesowall/dpd/terms/pair_bond_term.h>
 #include <mesowall/dpd/scene_config.h>
 #include <mesowall/dpd/wall_mesh.h>
 
@@ -28,7 +29,23 @@ namespace mesowall::dpd {
 /// solver can back off. The cap keeps forces below ~1e135 mN, so that squared norms of forces and
 /// residuals (Eigen norm(), up to 1e308) cannot overflow either; for k2 = 524.6 it is fibre
 /// stretch 1.325. k2 = 0 gives the limit \f$ V_0 k_1 E^2/2 \f$.
-class FibreSprings : public ForceTerm {
+/// The HGO law of FibreSprings (PairBondTerm's Law): per bond l0, 1/l0, 1/l0^2, V0 k1 and k2.
+struct FibreLawSet {
+  static constexpr bool blocked_forces = false;
+  std::vector<double> l0, inv_l0, inv_l0_sq, v0k1, k2;
+  std::vector<int> family;
+
+  PairLawValue at_length(std::size_t b, double l) const;
+  bool force_over_length(std::size_t b, double rsq, double& c) const;
+  double stiffness(std::size_t b, double l) const;
+  std::optional<double> violation(std::size_t b, double l) const;
+  std::string describe(std::size_t n_bad, std::size_t b, const std::array<int, 2>& pair,
+                       double severity, double l) const;
+};
+
+extern template class PairBondTerm<FibreLawSet>;
+
+class FibreSprings : public PairBondTerm<FibreLawSet> {
  public:
   /// Exponent k2 E^2 above which e^s is continued polynomially (e^300 ~ 1.9e130).
   static constexpr double exponent_cap() { return 300.0; }
@@ -38,26 +55,11 @@ class FibreSprings : public ForceTerm {
   FibreSprings(const WallMesh& mesh, std::vector<FibreLaw> laws);
 
   std::string name() const override { return "fibre_springs"; }
-  double energy(const Positions& x) const override;
-  void add_forces(const Positions& x, Positions& f) const override;
-  double stiffness_bound(const Positions& x) const override;
-  bool has_hessian() const override { return true; }
-  void add_hessian(const Positions& x, Triplets& hessian) const override;
-  bool has_virial() const override { return true; }
-  void add_virial(const Positions& x, const Eigen::VectorXd& weight,
-                  Eigen::Matrix3d& virial) const override;
-  bool has_element_virials() const override { return true; }
-  void for_each_element_virial(const Positions& x, const ElementVirialSink& sink) const override;
-  std::optional<std::string> check(const Positions& x) const override;
 
-  /// Number of bonds (all families, in family order).
-  std::size_t n_bonds() const { return bonds_.size(); }
-  /// Particle pair of bond b.
-  const std::array<int, 2>& bond(std::size_t b) const { return bonds_[b]; }
   /// Family index of bond b.
-  int family(std::size_t b) const { return family_[b]; }
+  int family(std::size_t b) const { return law_.family[b]; }
   /// Rest length of bond b (mm).
-  double rest_length(std::size_t b) const { return l0_[b]; }
+  double rest_length(std::size_t b) const { return law_.l0[b]; }
   /// Stretch l/l0 of bond b at x.
   double stretch(const Positions& x, std::size_t b) const;
   /// Tension dU/dl of bond b at x (mN, >= 0; 0 if slack), the magnitude of eq. 2.11.
@@ -65,12 +67,6 @@ class FibreSprings : public ForceTerm {
 
   /// Energy phi, dphi/dl and d2phi/dl2 of one bond at length l (for tests and output).
   void bond_law(std::size_t b, double l, double& phi, double& d1, double& d2) const;
-
- private:
-  std::vector<std::array<int, 2>> bonds_;
-  std::vector<int> family_;
-  std::vector<double> l0_, inv_l0_, v0k1_, k2_; ///< per bond: l0, 1/l0, V0 k1, k2
-  mutable std::vector<double> scratch_;
 };
 
 } // namespace mesowall::dpd

@@ -4,6 +4,7 @@
 /// "Delamination", paper §2.4.2, table 4).
 
 #include <mesowall/dpd/force_term.h>
+#include <mesowall/dpd/terms/pair_bond_term.h>
 #include <mesowall/dpd/topology.h>
 
 #include <cstdint>
@@ -17,8 +18,28 @@ namespace mesowall::dpd {
 /// the inter-layer analogue of eq. 2.2 with stiffness k_mm. A bond breaks irreversibly
 /// (break_bonds) once its extension \f$ |x_j - x_i| - L_b \f$ exceeds c_b (l_crit); the energy it
 /// held at that moment is recorded (broken_energy()), so that an energy audit can account for it.
-/// Broken bonds contribute nothing: no force, no energy, no stiffness.
-class LayerBonds : public ForceTerm {
+/// Broken bonds contribute nothing: no force, no energy, no stiffness. Stiffness bound: largest
+/// over particles of the sum of 2 k_b over its intact bonds (LayerBondLaw::stiffness).
+/// The harmonic law of LayerBonds (PairBondTerm's Law): per bond k, L, and whether it is intact.
+struct LayerBondLaw {
+  static constexpr bool blocked_forces = false;
+  std::vector<double> k, rest;
+  std::vector<std::uint8_t> intact;
+
+  PairLawValue at_length(std::size_t b, double l) const;
+  bool force_over_length(std::size_t b, double rsq, double& c) const;
+  /// 2 k_b for an intact bond: the pair Hessian [K -K; -K K] has the eigenvalues 2 eig(K), and
+  /// K = k e e^T + k (1 - L/l)(I - e e^T) has k along the bond and k (1 - L/l) < k across it
+  /// (negative when compressed: a physical buckling mode, not a limit of the explicit step).
+  double stiffness(std::size_t b, double l) const;
+  std::optional<double> violation(std::size_t b, double l) const;
+  std::string describe(std::size_t n_bad, std::size_t b, const std::array<int, 2>& pair,
+                       double severity, double l) const;
+};
+
+extern template class PairBondTerm<LayerBondLaw>;
+
+class LayerBonds : public PairBondTerm<LayerBondLaw> {
  public:
   /// One bond per entry; all vectors of the same length (throws otherwise, or on k < 0, L < 0,
   /// l_crit <= 0).
@@ -26,35 +47,19 @@ class LayerBonds : public ForceTerm {
              std::vector<double> l_crit);
 
   std::string name() const override { return "layer_bonds"; }
-  double energy(const Positions& x) const override;
-  void add_forces(const Positions& x, Positions& f) const override;
-  /// Bound of the positive spectrum of the Hessian: largest over particles of the sum of 2 k_b
-  /// over its intact bonds (the transverse curvature k_b (1 - L_b/l) never exceeds k_b; when
-  /// negative it is a physical instability, not an explicit-step limit).
-  double stiffness_bound(const Positions& x) const override;
-  bool has_hessian() const override { return true; }
-  void add_hessian(const Positions& x, Triplets& hessian) const override;
-  bool has_virial() const override { return true; }
-  void add_virial(const Positions& x, const Eigen::VectorXd& weight,
-                  Eigen::Matrix3d& virial) const override;
-  std::optional<std::string> check(const Positions& x) const override;
 
   /// Breaks every intact bond whose extension at x exceeds its l_crit; records the step and the
   /// energy it held. Returns the number of bonds broken by this call.
   int break_bonds(const Positions& x, long step);
 
-  /// Number of bonds (intact and broken).
-  std::size_t n_bonds() const { return bonds_.size(); }
   /// Number of broken bonds.
   std::size_t n_broken() const { return n_broken_; }
-  /// Particle pair of bond b.
-  const Bond& bond(std::size_t b) const { return bonds_[b]; }
   /// True while bond b is intact.
-  bool intact(std::size_t b) const { return intact_[b] != 0; }
+  bool intact(std::size_t b) const { return law_.intact[b] != 0; }
   /// Stiffness of bond b (mN/mm).
-  double k(std::size_t b) const { return k_[b]; }
+  double k(std::size_t b) const { return law_.k[b]; }
   /// Rest length of bond b (mm).
-  double rest_length(std::size_t b) const { return rest_[b]; }
+  double rest_length(std::size_t b) const { return law_.rest[b]; }
   /// Critical extension of bond b (mm).
   double l_crit(std::size_t b) const { return l_crit_[b]; }
   /// Extension |x_j - x_i| - L_b of bond b at x (mm), intact or not.
@@ -69,9 +74,7 @@ class LayerBonds : public ForceTerm {
   std::vector<Bond> intact_pairs() const;
 
  private:
-  std::vector<Bond> bonds_;
-  std::vector<double> rest_, k_, l_crit_;
-  std::vector<std::uint8_t> intact_;
+  std::vector<double> l_crit_;
   std::vector<double> broken_energy_;
   std::vector<long> broken_step_;
   std::size_t n_broken_ = 0;

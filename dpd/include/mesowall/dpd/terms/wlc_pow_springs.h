@@ -3,6 +3,7 @@
 /// @brief The paper's matrix springs: WLC + POW (eqs. 2.7-2.9), stress-free rest lengths.
 
 #include <mesowall/dpd/force_term.h>
+#include <mesowall/dpd/terms/pair_bond_term.h>
 #include <mesowall/dpd/wall_mesh.h>
 
 #include <array>
@@ -29,7 +30,29 @@ namespace mesowall::dpd {
 /// Guard x -> 1: for \f$ x > x_g = 1 - \epsilon \f$ (guard_x(), 0.99) the WLC force is continued
 /// linearly (energy quadratically, C2 at x_g), so forces stay finite for any length; check()
 /// reports every spring with x >= x_g (where the continuation replaces eq. 2.7).
-class WlcPowSprings : public ForceTerm {
+class WlcPowSprings;
+
+/// The WLC + POW law of WlcPowSprings (PairBondTerm's Law): per spring l_max, 1/l_max and the
+/// frozen a = kBT/p, k_p and energy offset u0 (the energy at l0).
+struct WlcPowLaw {
+  static constexpr bool blocked_forces = true;
+  std::vector<double> lmax, inv_lmax, a, kp, u0;
+  double m = 2.0;     ///< POW exponent
+  double ratio = 5.0; ///< l_max / l0
+
+  PairLawValue at_length(std::size_t s, double l) const;
+  double stiffness(std::size_t s, double l) const;
+  std::optional<double> violation(std::size_t s, double l) const;
+  std::string describe(std::size_t n_bad, std::size_t s, const std::array<int, 2>& pair,
+                       double severity, double l) const;
+  /// The blocked, vectorised force loop (SSE2/AVX2 builds, simd.h) over the same law.
+  void add_forces(const std::array<int, 2>* springs, std::size_t n, const double* x,
+                  double* f) const;
+};
+
+extern template class PairBondTerm<WlcPowLaw>;
+
+class WlcPowSprings : public PairBondTerm<WlcPowLaw> {
  public:
   /// x beyond which the WLC law is continued linearly and check() complains.
   static constexpr double guard_x() { return 0.99; }
@@ -40,43 +63,30 @@ class WlcPowSprings : public ForceTerm {
   std::string name() const override { return "wlc_pow_springs"; }
   /// a = kBT/p and k_p of every spring from particles.thickness (eq. 2.9).
   void update_coefficients(const Particles& particles) override;
-  double energy(const Positions& x) const override;
-  void add_forces(const Positions& x, Positions& f) const override;
-  double stiffness_bound(const Positions& x) const override;
-  bool has_hessian() const override { return true; }
-  void add_hessian(const Positions& x, Triplets& hessian) const override;
-  bool has_virial() const override { return true; }
-  void add_virial(const Positions& x, const Eigen::VectorXd& weight,
-                  Eigen::Matrix3d& virial) const override;
-  bool has_element_virials() const override { return true; }
-  void for_each_element_virial(const Positions& x, const ElementVirialSink& sink) const override;
-  std::optional<std::string> check(const Positions& x) const override;
 
   /// Number of springs.
-  std::size_t n_springs() const { return springs_.size(); }
+  std::size_t n_springs() const { return bonds_.size(); }
   /// Particles of spring s.
-  const std::array<int, 2>& spring(std::size_t s) const { return springs_[s]; }
+  const std::array<int, 2>& spring(std::size_t s) const { return bonds_[s]; }
   /// Rest length l0 of spring s (mm).
   double rest_length(std::size_t s) const { return l0_[s]; }
   /// Area share of spring s: 1 inside, 0.5 on a free boundary (one adjacent triangle).
   double area_share(std::size_t s) const { return share_[s]; }
   /// Frozen kBT/p of spring s (mN).
-  double kbt_over_p(std::size_t s) const { return a_[s]; }
+  double kbt_over_p(std::size_t s) const { return law_.a[s]; }
   /// Frozen k_p of spring s (mN mm^m).
-  double k_p(std::size_t s) const { return kp_[s]; }
+  double k_p(std::size_t s) const { return law_.kp[s]; }
   /// Energy, dU/dl and d2U/dl2 of spring s at length l (frozen coefficients).
   void spring_law(std::size_t s, double l, double& u, double& d1, double& d2) const;
 
  private:
   void set_coefficients(std::size_t s, double h);
-  std::vector<std::array<int, 2>> springs_;
-  std::vector<double> l0_, lmax_, inv_lmax_, a_, kp_, u0_; ///< u0_: energy at l0 (offset)
+  std::vector<double> l0_;
   /// Per spring, constant: a = h alpha, k_p = a beta, u0 = a gamma (eq. 2.9 is linear in h).
   std::vector<double> alpha_, beta_, gamma_;
   std::vector<double> share_; ///< area share (1 inside, 0.5 on a free boundary)
-  double mu0_, ratio_, m_;
-  double w0_, coef_; ///< w(x0) and 4/(sqrt3 [B(x0) + (m+1) w(x0)])
-  mutable std::vector<double> scratch_;
+  double mu0_;
+  std::size_t n_particles_ = 0;
 };
 
 } // namespace mesowall::dpd
