@@ -157,6 +157,313 @@ private:
   double lo_ = 0, hi_ = 0, fa_prev_ = 0, err_prev_ = 0;
 };
 
+
+/// One quasi-static run along a scene's load path, in the steps run() calls: the table's
+/// columns, then per load step the solve (predictor, cuts, redo from the last converged state),
+/// the middle-section control of the end loads (conventions §3 "Measurement") and the row of the
+/// table.
+class QuasiStaticRun {
+ public:
+  QuasiStaticRun(Scene& scene, const RunOptions& options)
+      : scene_(scene)
+      , options_(options)
+      , config_(scene.config)
+      , verbose_(options.verbose || scene.config.solver.verbose)
+      , tube_(is_tube(scene))
+      , solver_(make_equilibrium_solver(scene.config.solver))
+      , apply_(make_load_applier(scene)) {}
+
+  DpdRun run() {
+    const auto t0 = std::chrono::steady_clock::now();
+    describe_scene();
+    set_columns();
+    set_regions();
+    scene_.update_state();
+    scene_.compute_forces();
+    const auto& path = config_.load_path;
+    for (std::size_t k = 0; k < path.size(); ++k) {
+      Step step = begin_step(k);
+      try {
+        solve(step);
+        control_middle_section(step);
+      } catch (const DivergenceError& e) {
+        run_.failure = e.what();
+        run_.wall_seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        if (verbose_)
+          std::cerr << "run '" << config_.name << "' stopped: " << run_.failure << "\n";
+        if (options_.throw_on_failure)
+          throw;
+        return run_;
+      }
+      record(step);
+    }
+    run_.completed = true;
+    run_.wall_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (verbose_)
+      std::cerr << "run '" << config_.name << "': " << path.size() << " steps, "
+                << run_.n_particles << " particles, " << run_.wall_seconds << " s ("
+                << run_.method << ")\n";
+    return run_;
+  }
+
+ private:
+  /// One load step: the requested loads, the loads applied at the ends (corrected by the
+  /// middle-section control), and the solver's outcome.
+  struct Step {
+    std::size_t k = 0;
+    LoadStep load, applied;
+    bool prescribed = false;    // a tube with a prescribed axial stretch
+    bool match_stretch = false; // the middle-third stretch is controlled
+    bool match_force = false;   // the middle-section force is controlled
+    LoadStepOutcome out;
+    int n_match = 0;
+  };
+
+  void describe_scene() {
+    run_.n_particles = scene_.particles.size();
+    run_.n_matrix_particles = scene_.mesh.n_matrix_particles();
+    run_.n_fibre_particles = scene_.mesh.n_fibre_particles();
+    run_.terms = scene_.term_list();
+    run_.method = solver_->name();
+    if (!options_.vtk_directory.empty())
+      vtk_ = std::make_unique<VtkSeriesWriter>(options_.vtk_directory);
+  }
+
+  /// The table's columns; the load that varies along the path comes first.
+  void set_columns() {
+    const auto& path = config_.load_path;
+    auto varies = [&](auto get) {
+      for (const auto& s : path)
+        if (get(s) != get(path.front()))
+          return true;
+      return false;
+    };
+    std::string first = tube_ ? "P_kPa" : "F_mN";
+    if (tube_ && !path.empty() && !varies([](const LoadStep& s) { return s.pressure_kPa; }) &&
+        varies([](const LoadStep& s) { return s.axial_force_mN; })) {
+      first = "F_mN";
+      force_first_ = true;
+    }
+    if (tube_) {
+      run_.table.columns = {first};
+      if (force_first_)
+        run_.table.columns.push_back("P_kPa");
+      for (const char* c : {"lambda_theta", "lambda_z", "outer_diameter_mm", "r_in_mm",
+                            "thickness_mm", "axial_force_mN", "axial_force_closed_mN",
+                            "end_axial_force_mN", "end_stretch", "iterations", "residual"})
+        run_.table.columns.push_back(c);
+    } else {
+      run_.table.columns = {"F_mN",         "lambda_x",   "lambda_y",
+                            "thickness_mm", "iterations", "residual"};
+    }
+  }
+
+  /// Measurement regions, and the middle section of a tube.
+  void set_regions() {
+    if (tube_) {
+      tregions_ = std::make_unique<TubeRegions>(tube_regions(scene_.mesh));
+      zmax_ = &scene_.mesh.topology.groups.at("z_max");
+      z_cut_ = middle_section_z(*tregions_);
+    } else {
+      sregions_ = std::make_unique<SheetRegions>(sheet_regions(scene_.mesh));
+    }
+    has_edges_ = scene_.find_term("edge_forces") != nullptr;
+    force_tol_scale_ = std::max(scene_.force_unit, 1e-12);
+  }
+
+  /// The loads of step k and the end loads that start its middle-section control: a prescribed
+  /// lambda_z and an axial force refer to the middle third of the tube, so the end-to-end stretch
+  /// / end-ring force starts from the ratio / offset of the last step.
+  Step begin_step(std::size_t k) const {
+    Step s;
+    s.k = k;
+    s.load = config_.load_path[k];
+    s.prescribed = tube_ && std::isfinite(s.load.axial_stretch);
+    s.match_stretch = options_.match_middle_section && s.prescribed;
+    s.match_force = options_.match_middle_section && tube_ && !s.prescribed && has_edges_;
+    s.applied = s.load;
+    if (s.match_stretch)
+      s.applied.axial_stretch = 1.0 + stretch_ratio_ * (s.load.axial_stretch - 1.0);
+    if (s.match_force)
+      s.applied.axial_force_mN = s.load.axial_force_mN + force_offset_;
+    return s;
+  }
+
+  /// Equilibrium under the step's end loads: from the predicted state when the predictor applies,
+  /// redone from the last converged state if that fails.
+  void solve(Step& s) {
+    const int k = static_cast<int>(s.k);
+    const double ratio = options_.predictor && n_converged_ >= 2
+                             ? increment_ratio(previous2_, previous_, s.applied)
+                             : 0.0;
+    const bool predicted = ratio > 0.0 && predict_state(scene_, apply_, previous_, s.applied,
+                                                        x_last_, x_last2_, ratio);
+    try {
+      s.out = solve_load_step(scene_, *solver_, apply_, previous_, s.applied, k,
+                              options_.max_cuts, verbose_);
+    } catch (const DivergenceError& e) {
+      if (!predicted)
+        throw;
+      if (verbose_)
+        std::cerr << "  load step " << k << ": failed from the predicted state (" << e.what()
+                  << "), redone from the last converged state\n";
+      Constraints c;
+      c.resize(scene_.particles.size());
+      scene_.particles.x = x_last_;
+      scene_.particles.v.setZero();
+      apply_(scene_, previous_, previous_, c);
+      scene_.update_state();
+      scene_.compute_forces();
+      s.out = solve_load_step(scene_, *solver_, apply_, previous_, s.applied, k,
+                              options_.max_cuts, verbose_);
+    }
+  }
+
+  /// Corrects the end loads until the middle-third lambda_z (secant on the end stretch) or the
+  /// wall force through the middle section (EndForceRootFind on the end force) matches the
+  /// requested value; throws DivergenceError after max_matching_iterations corrections.
+  void control_middle_section(Step& s) {
+    if (!s.match_stretch && !s.match_force)
+      return;
+    double e_prev = std::numeric_limits<double>::quiet_NaN(), m_prev = e_prev;
+    EndForceRootFind force_root;
+    double last_err = 0.0, last_floor = 0.0;
+    for (; s.n_match < options_.max_matching_iterations; ++s.n_match) {
+      LoadStep next = s.applied;
+      if (s.match_stretch) {
+        const double m =
+            measure_tube(*tregions_, scene_.particles.x, scene_.particles.thickness).lambda_z;
+        const double err = m - s.load.axial_stretch;
+        if (std::abs(err) <= options_.stretch_tolerance)
+          return;
+        const double e = s.applied.axial_stretch;
+        double slope = (e - 1.0) / std::max(m - 1.0, 1e-12); // d(end)/d(middle)
+        if (!(std::abs(s.load.axial_stretch - 1.0) > 1e-12) || !std::isfinite(slope))
+          slope = 1.0;
+        if (std::isfinite(e_prev) && std::abs(m - m_prev) > 1e-14)
+          slope = (e - e_prev) / (m - m_prev);
+        e_prev = e;
+        m_prev = m;
+        next.axial_stretch = e - slope * err;
+      } else {
+        const double t = section_axial_force(scene_, z_cut_);
+        const double err = t - s.load.axial_force_mN;
+        // The section force is known only to the equilibrium's residual through the section
+        // (Newton's force tolerance); below that floor a correction cannot be measured (at
+        // F = 0 the relative tolerance alone asks for ~1e-9 mN, below the ~2e-8 mN floor of a
+        // carotid at 60 mmHg).
+        const double floor = 2.0 * std::abs(section_residual(scene_, z_cut_));
+        last_err = err;
+        last_floor = floor;
+        if (std::abs(err) <=
+            std::max(options_.force_tolerance *
+                         std::max(std::abs(s.load.axial_force_mN), force_tol_scale_),
+                     floor))
+          return;
+        next.axial_force_mN = force_root.next(s.applied.axial_force_mN, err);
+      }
+      const LoadStepOutcome more =
+          solve_load_step(scene_, *solver_, apply_, s.applied, next, static_cast<int>(s.k),
+                          options_.max_cuts, verbose_);
+      s.out.iterations += more.iterations;
+      s.out.n_cuts += more.n_cuts;
+      s.out.report = more.report;
+      s.applied = next;
+    }
+    throw DivergenceError("load step " + std::to_string(s.k) + " (" + describe(s.load) +
+                              "): the middle-section " +
+                              (s.match_stretch ? "stretch" : "axial force") +
+                              " did not reach the requested value in " +
+                              std::to_string(s.n_match) + " end-load corrections" +
+                              (s.match_force ? " (last difference " + std::to_string(last_err) +
+                                                   " mN, residual floor " +
+                                                   std::to_string(last_floor) + " mN)"
+                                             : std::string()),
+                          static_cast<int>(s.k));
+  }
+
+  /// Keeps the converged state for the predictor, updates the end-load ratio / offset of the
+  /// middle-section control, and appends the step's row (and VTK frame).
+  void record(const Step& s) {
+    previous2_ = previous_;
+    previous_ = s.applied;
+    x_last2_.swap(x_last_);
+    x_last_ = scene_.particles.x;
+    ++n_converged_;
+    run_.iterations_per_step.push_back(s.out.iterations);
+    run_.cuts_per_step.push_back(s.out.n_cuts);
+    run_.matching_per_step.push_back(s.n_match);
+    std::vector<double> row = tube_ ? tube_row(s) : sheet_row(s);
+    row.push_back(s.out.iterations);
+    row.push_back(s.out.report.residual);
+    run_.table.add_row(row);
+    if (vtk_)
+      vtk_->write(scene_, row.front());
+    if (verbose_) {
+      std::cerr << "step " << s.k + 1 << "/" << config_.load_path.size() << " ("
+                << describe(s.load) << "): " << s.out.iterations << " iterations, "
+                << s.out.n_cuts << " cuts, residual " << s.out.report.residual << ";";
+      for (std::size_t c = 1; c + 2 < row.size(); ++c)
+        std::cerr << " " << run_.table.columns[c] << " " << row[c];
+      std::cerr << "\n";
+    }
+  }
+
+  std::vector<double> tube_row(const Step& s) {
+    const TubeObservables o =
+        measure_tube(*tregions_, scene_.particles.x, scene_.particles.thickness);
+    if (s.prescribed && std::abs(o.lambda_z - 1.0) > 1e-9 &&
+        std::abs(s.load.axial_stretch - 1.0) > 1e-9)
+      stretch_ratio_ = (s.applied.axial_stretch - 1.0) / (o.lambda_z - 1.0);
+    const double end_force =
+        s.prescribed ? axial_reaction(*zmax_, scene_.particles.f) : s.applied.axial_force_mN;
+    const double axial = section_axial_force(scene_, z_cut_);
+    if (s.match_force)
+      force_offset_ = s.applied.axial_force_mN - axial;
+    const double pi = std::acos(-1.0);
+    std::vector<double> row = {force_first_ ? s.load.axial_force_mN : s.load.pressure_kPa};
+    if (force_first_)
+      row.push_back(s.load.pressure_kPa);
+    for (double v :
+         {o.lambda_theta, o.lambda_z, o.outer_diameter, o.r_in, o.thickness, axial,
+          axial - pi * o.r_in * o.r_in * s.load.pressure_kPa, end_force,
+          s.prescribed ? s.applied.axial_stretch : std::numeric_limits<double>::quiet_NaN()})
+      row.push_back(v);
+    return row;
+  }
+
+  std::vector<double> sheet_row(const Step& s) const {
+    const SheetObservables o =
+        measure_sheet(*sregions_, scene_.mesh, scene_.particles.x, scene_.particles.thickness);
+    return {s.load.edge_force_mN, o.lambda_x, o.lambda_y, o.thickness};
+  }
+
+  Scene& scene_;
+  const RunOptions& options_;
+  const SceneConfig& config_;
+  const bool verbose_;
+  const bool tube_;
+  std::unique_ptr<EquilibriumSolver> solver_;
+  const LoadApplier apply_;
+  std::unique_ptr<VtkSeriesWriter> vtk_;
+  DpdRun run_;
+  bool force_first_ = false; // tube with only the axial force varying: F_mN is the first column
+  std::unique_ptr<TubeRegions> tregions_;
+  std::unique_ptr<SheetRegions> sregions_;
+  const std::vector<int>* zmax_ = nullptr;
+  bool has_edges_ = false;
+  double z_cut_ = 0.0;
+  double force_tol_scale_ = 1.0;
+  double stretch_ratio_ = 1.0; // end-to-end stretch / middle-third stretch of the last step
+  double force_offset_ = 0.0;  // end-ring force - middle-section force of the last step
+  LoadStep previous_;          // the loads applied at the ends in the last converged state
+  LoadStep previous2_;         // ... and in the one before (predictor)
+  Positions x_last_, x_last2_; // the last two converged states (predictor)
+  int n_converged_ = 0;
+};
+
 } // namespace
 
 void pin_rigid_modes(const Scene& scene, Constraints& c) {
@@ -285,229 +592,7 @@ DpdRun run_quasi_static(const SceneConfig& config, const RunOptions& options) {
 }
 
 DpdRun run_quasi_static(Scene& scene, const RunOptions& options) {
-  const auto t0 = std::chrono::steady_clock::now();
-  const SceneConfig& config = scene.config;
-  const bool verbose = options.verbose || config.solver.verbose;
-  const bool tube = is_tube(scene);
-  DpdRun run;
-  run.n_particles = scene.particles.size();
-  run.n_matrix_particles = scene.mesh.n_matrix_particles();
-  run.n_fibre_particles = scene.mesh.n_fibre_particles();
-  run.terms = scene.term_list();
-  auto solver = make_equilibrium_solver(config.solver);
-  run.method = solver->name();
-  const LoadApplier apply = make_load_applier(scene);
-  std::unique_ptr<VtkSeriesWriter> vtk;
-  if (!options.vtk_directory.empty())
-    vtk = std::make_unique<VtkSeriesWriter>(options.vtk_directory);
-
-  // Which load varies along the path: it becomes the first column.
-  const auto& path = config.load_path;
-  auto varies = [&](auto get) {
-    for (const auto& s : path)
-      if (get(s) != get(path.front()))
-        return true;
-    return false;
-  };
-  std::string first = tube ? "P_kPa" : "F_mN";
-  bool force_first = false;
-  if (tube && !path.empty() && !varies([](const LoadStep& s) { return s.pressure_kPa; }) &&
-      varies([](const LoadStep& s) { return s.axial_force_mN; })) {
-    first = "F_mN";
-    force_first = true;
-  }
-  if (tube) {
-    run.table.columns = {first};
-    if (force_first)
-      run.table.columns.push_back("P_kPa");
-    for (const char* c : {"lambda_theta", "lambda_z", "outer_diameter_mm", "r_in_mm",
-                          "thickness_mm", "axial_force_mN", "axial_force_closed_mN",
-                          "end_axial_force_mN", "end_stretch", "iterations", "residual"})
-      run.table.columns.push_back(c);
-  } else {
-    run.table.columns = {"F_mN", "lambda_x", "lambda_y", "thickness_mm", "iterations", "residual"};
-  }
-  std::unique_ptr<TubeRegions> tregions;
-  std::unique_ptr<SheetRegions> sregions;
-  if (tube)
-    tregions = std::make_unique<TubeRegions>(tube_regions(scene.mesh));
-  else
-    sregions = std::make_unique<SheetRegions>(sheet_regions(scene.mesh));
-  const std::vector<int>* zmax = tube ? &scene.mesh.topology.groups.at("z_max") : nullptr;
-
-  // Prescribed stretch and axial force refer to the middle third of the tube (conventions §3
-  // "Measurement"): the end rings carry end effects (the lattice rows there have half cells), so
-  // the end-to-end stretch / end-ring force is corrected until the middle-third lambda_z / the
-  // wall force through the middle section equals the requested value.
-  const bool has_edges = scene.find_term("edge_forces") != nullptr;
-  const double z_cut = tube ? middle_section_z(*tregions) : 0.0;
-  const double force_tol_scale = std::max(scene.force_unit, 1e-12);
-  double stretch_ratio = 1.0; // end-to-end stretch / middle-third stretch of the last step
-  double force_offset = 0.0;  // end-ring force - middle-section force of the last step
-  LoadStep previous;          // the loads applied at the ends in the last converged state
-  LoadStep previous2;         // ... and in the one before (predictor)
-  Positions x_last, x_last2;  // the last two converged states (predictor)
-  int n_converged = 0;
-  scene.update_state();
-  scene.compute_forces();
-  for (std::size_t k = 0; k < path.size(); ++k) {
-    const LoadStep& load = path[k];
-    const bool prescribed = tube && std::isfinite(load.axial_stretch);
-    const bool match_stretch = options.match_middle_section && prescribed;
-    const bool match_force = options.match_middle_section && tube && !prescribed && has_edges;
-    LoadStep applied = load;
-    if (match_stretch)
-      applied.axial_stretch = 1.0 + stretch_ratio * (load.axial_stretch - 1.0);
-    if (match_force)
-      applied.axial_force_mN = load.axial_force_mN + force_offset;
-    LoadStepOutcome out;
-    int n_match = 0;
-    try {
-      const double ratio =
-          options.predictor && n_converged >= 2 ? increment_ratio(previous2, previous, applied)
-                                                : 0.0;
-      const bool predicted =
-          ratio > 0.0 && predict_state(scene, apply, previous, applied, x_last, x_last2, ratio);
-      try {
-        out = solve_load_step(scene, *solver, apply, previous, applied, static_cast<int>(k),
-                              options.max_cuts, verbose);
-      } catch (const DivergenceError& e) {
-        if (!predicted)
-          throw;
-        // Redo the step from the last converged state (as without the predictor).
-        if (verbose)
-          std::cerr << "  load step " << k << ": failed from the predicted state (" << e.what()
-                    << "), redone from the last converged state\n";
-        Constraints c;
-        c.resize(scene.particles.size());
-        scene.particles.x = x_last;
-        scene.particles.v.setZero();
-        apply(scene, previous, previous, c);
-        scene.update_state();
-        scene.compute_forces();
-        out = solve_load_step(scene, *solver, apply, previous, applied, static_cast<int>(k),
-                              options.max_cuts, verbose);
-      }
-      double e_prev = std::numeric_limits<double>::quiet_NaN(), m_prev = e_prev;
-      EndForceRootFind force_root;
-      double last_err = 0.0, last_floor = 0.0;
-      for (; (match_stretch || match_force) && n_match < options.max_matching_iterations;
-           ++n_match) {
-        LoadStep next = applied;
-        if (match_stretch) {
-          const double m =
-              measure_tube(*tregions, scene.particles.x, scene.particles.thickness).lambda_z;
-          const double err = m - load.axial_stretch;
-          if (std::abs(err) <= options.stretch_tolerance)
-            break;
-          const double e = applied.axial_stretch;
-          double slope = (e - 1.0) / std::max(m - 1.0, 1e-12); // d(end)/d(middle)
-          if (!(std::abs(load.axial_stretch - 1.0) > 1e-12) || !std::isfinite(slope))
-            slope = 1.0;
-          if (std::isfinite(e_prev) && std::abs(m - m_prev) > 1e-14)
-            slope = (e - e_prev) / (m - m_prev);
-          e_prev = e;
-          m_prev = m;
-          next.axial_stretch = e - slope * err;
-        } else {
-          const double t = section_axial_force(scene, z_cut);
-          const double err = t - load.axial_force_mN;
-          // The section force is known only to the equilibrium's residual through the
-          // section (Newton's force tolerance); below that floor a correction cannot be
-          // measured (at F = 0 the relative tolerance alone asks for ~1e-9 mN, below the
-          // ~2e-8 mN floor of a carotid at 60 mmHg, where the old secant ran out of steps).
-          const double floor = 2.0 * std::abs(section_residual(scene, z_cut));
-          last_err = err;
-          last_floor = floor;
-          if (std::abs(err) <=
-              std::max(options.force_tolerance *
-                           std::max(std::abs(load.axial_force_mN), force_tol_scale),
-                       floor))
-            break;
-          next.axial_force_mN = force_root.next(applied.axial_force_mN, err);
-        }
-        const LoadStepOutcome more = solve_load_step(
-            scene, *solver, apply, applied, next, static_cast<int>(k), options.max_cuts, verbose);
-        out.iterations += more.iterations;
-        out.n_cuts += more.n_cuts;
-        out.report = more.report;
-        applied = next;
-      }
-      if ((match_stretch || match_force) && n_match >= options.max_matching_iterations)
-        throw DivergenceError("load step " + std::to_string(k) + " (" + describe(load) +
-                                  "): the middle-section " +
-                                  (match_stretch ? "stretch" : "axial force") +
-                                  " did not reach the requested value in " +
-                                  std::to_string(n_match) + " end-load corrections" +
-                                  (match_force ? " (last difference " + std::to_string(last_err) +
-                                                     " mN, residual floor " +
-                                                     std::to_string(last_floor) + " mN)"
-                                               : std::string()),
-                              static_cast<int>(k));
-    } catch (const DivergenceError& e) {
-      run.failure = e.what();
-      run.wall_seconds =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      if (verbose)
-        std::cerr << "run '" << config.name << "' stopped: " << run.failure << "\n";
-      if (options.throw_on_failure)
-        throw;
-      return run;
-    }
-    previous2 = previous;
-    previous = applied;
-    x_last2.swap(x_last);
-    x_last = scene.particles.x;
-    ++n_converged;
-    run.iterations_per_step.push_back(out.iterations);
-    run.cuts_per_step.push_back(out.n_cuts);
-    run.matching_per_step.push_back(n_match);
-    std::vector<double> row;
-    if (tube) {
-      const TubeObservables o =
-          measure_tube(*tregions, scene.particles.x, scene.particles.thickness);
-      if (prescribed && std::abs(o.lambda_z - 1.0) > 1e-9 &&
-          std::abs(load.axial_stretch - 1.0) > 1e-9)
-        stretch_ratio = (applied.axial_stretch - 1.0) / (o.lambda_z - 1.0);
-      const double end_force =
-          prescribed ? axial_reaction(*zmax, scene.particles.f) : applied.axial_force_mN;
-      const double axial = section_axial_force(scene, z_cut);
-      if (match_force)
-        force_offset = applied.axial_force_mN - axial;
-      const double pi = std::acos(-1.0);
-      row = {force_first ? load.axial_force_mN : load.pressure_kPa};
-      if (force_first)
-        row.push_back(load.pressure_kPa);
-      for (double v :
-           {o.lambda_theta, o.lambda_z, o.outer_diameter, o.r_in, o.thickness, axial,
-            axial - pi * o.r_in * o.r_in * load.pressure_kPa, end_force,
-            prescribed ? applied.axial_stretch : std::numeric_limits<double>::quiet_NaN()})
-        row.push_back(v);
-    } else {
-      const SheetObservables o =
-          measure_sheet(*sregions, scene.mesh, scene.particles.x, scene.particles.thickness);
-      row = {load.edge_force_mN, o.lambda_x, o.lambda_y, o.thickness};
-    }
-    row.push_back(out.iterations);
-    row.push_back(out.report.residual);
-    run.table.add_row(row);
-    if (vtk)
-      vtk->write(scene, row.front());
-    if (verbose) {
-      std::cerr << "step " << k + 1 << "/" << path.size() << " (" << describe(load)
-                << "): " << out.iterations << " iterations, " << out.n_cuts << " cuts, residual "
-                << out.report.residual << ";";
-      for (std::size_t c = 1; c + 2 < row.size(); ++c)
-        std::cerr << " " << run.table.columns[c] << " " << row[c];
-      std::cerr << "\n";
-    }
-  }
-  run.completed = true;
-  run.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (verbose)
-    std::cerr << "run '" << config.name << "': " << path.size() << " steps, " << run.n_particles
-              << " particles, " << run.wall_seconds << " s (" << run.method << ")\n";
-  return run;
+  return QuasiStaticRun(scene, options).run();
 }
 
 } // namespace mesowall::dpd

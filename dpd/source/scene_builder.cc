@@ -27,10 +27,10 @@ TermSelection select_terms(const SceneConfig& c) {
   s.k_a = c.matrix.k_a < 0.0 ? c.matrix.mu0 : c.matrix.k_a;
   s.area_constraint = s.wlc_pow && s.k_a != 0.0;
   s.fibre_springs = c.fibres.layout != FibreConfig::Layout::none;
-  s.binding = s.fibre_springs;
   s.matrix_bending = c.matrix.bending_stiffness > 0.0;
   s.matrix_curvature_difference = c.matrix.curvature_difference_stiffness > 0.0;
   s.k_mf = c.fibres.k_mf < 0.0 ? 1e4 * c.matrix.mu0 * c.geometry.thickness : c.fibres.k_mf;
+  s.binding = s.fibre_springs && s.k_mf > 0.0; // a binding of zero stiffness binds nothing
   for (const auto& step : c.load_path) {
     if (tube && step.pressure_kPa != 0.0)
       s.luminal_pressure = true;

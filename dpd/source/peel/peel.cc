@@ -2,13 +2,7 @@
 
 #include <mesowall/dpd/io/vtk.h>
 #include <mesowall/dpd/mesh/sheet.h>
-#include <mesowall/dpd/terms/area_constraint.h>
 #include <mesowall/dpd/terms/dpd_pair_forces.h>
-#include <mesowall/dpd/terms/fibre_matrix_binding.h>
-#include <mesowall/dpd/terms/fibre_springs.h>
-#include <mesowall/dpd/terms/neo_hookean_matrix.h>
-#include <mesowall/dpd/terms/wlc_pow_springs.h>
-#include <mesowall/dpd/thickness.h>
 
 #include <Eigen/Geometry>
 
@@ -57,17 +51,15 @@ std::vector<double> draw_positive_normal(std::size_t n, double mean, double sd,
 
 namespace {
 
-std::vector<FibreLaw> laws_for(const Topology& topo, const FibreConfig& f) {
-  std::vector<FibreLaw> laws;
-  for (const auto& fam : topo.fibre_families) {
-    if (fam.name.rfind("circumferential", 0) == 0)
-      laws.push_back(f.circumferential);
-    else if (fam.name.rfind("axial", 0) == 0)
-      laws.push_back(f.axial);
-    else
-      laws.push_back(f.diagonal);
-  }
-  return laws;
+/// The scene config of one peel layer: a sheet of thickness H/2 with the case's matrix and
+/// fibres, no load path (the grips move the layers). build_scene chooses its terms.
+SceneConfig layer_config(const PeelConfig& c, const GeometryConfig& g) {
+  SceneConfig sc;
+  sc.name = "peel";
+  sc.geometry = g;
+  sc.matrix = c.matrix;
+  sc.fibres = c.fibres;
+  return sc;
 }
 
 } // namespace
@@ -100,7 +92,7 @@ PeelScene build_peel_scene(const PeelConfig& c, std::uint64_t seed) {
   PeelScene ps;
   ps.n_matrix_per_layer = nm;
   ps.n_particles_per_layer = n1;
-  WallMesh& m = ps.scene.mesh;
+  WallMesh m;
   m.X0.setZero(3, n);
   m.kind.assign(static_cast<std::size_t>(n), ParticleKind::matrix);
   m.layer.assign(static_cast<std::size_t>(n), 0);
@@ -210,52 +202,38 @@ PeelScene build_peel_scene(const PeelConfig& c, std::uint64_t seed) {
     ps.bond_y.push_back(y);
   }
 
-  // particles
+  // The terms of both layers are those build_scene chooses for one layer's config (each term
+  // runs over both layers); the peel adds the layer bonds. The matrix is the case's model
+  // (conventions §3): the exact neo-Hookean network, or the paper's WLC+POW springs
+  // (eqs. 2.7-2.9) with the area constraint of eq. 2.10, whose coefficients follow the current
+  // thickness (eqs. 2.4-2.5).
+  const bool wlc_pow = c.matrix.model == MatrixConfig::Model::wlc_pow;
+  if (wlc_pow && (!(c.matrix.l_max_ratio > 1.0) || !(c.matrix.pow_exponent > 0.0)))
+    throw std::invalid_argument("build_peel_scene: wlc_pow matrix needs l_max / l0 > 1 and a "
+                                "POW exponent m > 0 (got l_max ratio " +
+                                std::to_string(c.matrix.l_max_ratio) + ", m " +
+                                std::to_string(c.matrix.pow_exponent) + ")");
+  const std::vector<Bond> layer_bonds = t.layer_bonds;
+  ps.scene = build_scene(layer_config(c, g), std::move(m));
   Particles& p = ps.scene.particles;
-  p.resize(n);
+  if (!wlc_pow) {
+    // the neo-Hookean network has no state-dependent coefficient and the peel reports no
+    // thickness: the thickness stays the reference one (no thickness pass)
+    ps.scene.thickness_model = nullptr;
+    p.thickness = ps.scene.mesh.h0;
+    ps.scene.triangle_thickness = ps.scene.mesh.triangle_h0;
+  }
   p.x = x_init;
-  p.thickness = m.h0;
-  p.kind = m.kind;
-  p.layer = m.layer;
-
-  // terms: each layer's matrix, fibres, binding (one term each over both layers), layer bonds.
-  // The matrix is the case's model (conventions §3): the exact neo-Hookean network, or the paper's
-  // WLC+POW springs (eqs. 2.7-2.9) with the area constraint of eq. 2.10 (k_a < 0: k_a = mu0;
-  // k_a = 0: no area term), whose coefficients follow the current thickness (eqs. 2.4-2.5).
-  ps.scene.triangle_thickness = m.triangle_h0;
-  if (c.matrix.model == MatrixConfig::Model::neo_hookean) {
-    ps.scene.terms.push_back(std::make_unique<NeoHookeanMatrix>(m, c.matrix.mu0));
-  } else {
-    if (!(c.matrix.l_max_ratio > 1.0) || !(c.matrix.pow_exponent > 0.0))
-      throw std::invalid_argument("build_peel_scene: wlc_pow matrix needs l_max / l0 > 1 and a "
-                                  "POW exponent m > 0 (got l_max ratio " +
-                                  std::to_string(c.matrix.l_max_ratio) + ", m " +
-                                  std::to_string(c.matrix.pow_exponent) + ")");
-    auto field = std::make_shared<ThicknessField>(m);
-    ps.scene.thickness_model = [field](const Positions& x, Eigen::VectorXd& hp,
-                                       Eigen::VectorXd& ht) { field->compute(x, hp, ht); };
-    ps.scene.terms.push_back(std::make_unique<WlcPowSprings>(m, c.matrix.mu0,
-                                                             c.matrix.l_max_ratio,
-                                                             c.matrix.pow_exponent));
-    const double k_a = c.matrix.k_a < 0.0 ? c.matrix.mu0 : c.matrix.k_a;
-    if (k_a != 0.0)
-      ps.scene.terms.push_back(std::make_unique<AreaConstraint>(m, k_a));
-  }
-  if (!t.fibre_families.empty()) {
-    ps.scene.terms.push_back(std::make_unique<FibreSprings>(m, laws_for(t, c.fibres)));
-    const double k_mf = c.fibres.k_mf >= 0.0 ? c.fibres.k_mf : 1e4 * c.matrix.mu0 * g.thickness;
-    if (!t.bindings.empty() && k_mf > 0.0)
-      ps.scene.terms.push_back(std::make_unique<FibreMatrixBinding>(m, k_mf));
-  }
-  auto bonds = std::make_unique<LayerBonds>(t.layer_bonds, rest, kk, lc);
+  auto bonds = std::make_unique<LayerBonds>(layer_bonds, rest, kk, lc);
   ps.bonds = bonds.get();
   ps.scene.terms.push_back(std::move(bonds));
   ps.scene.force_unit = c.matrix.mu0 * c.thickness * c.l0;
 
   ps.scene.update_state(); // thickness and frozen coefficients at the (isometric) start state
   // DPD pairs of the layers: matrix edges and fibre bonds
-  ps.base_pairs = t.matrix_edges;
-  for (const auto& fam : t.fibre_families)
+  const Topology& topology = ps.scene.mesh.topology;
+  ps.base_pairs = topology.matrix_edges;
+  for (const auto& fam : topology.fibre_families)
     ps.base_pairs.insert(ps.base_pairs.end(), fam.bonds.begin(), fam.bonds.end());
   return ps;
 }
@@ -344,209 +322,275 @@ double thread_cpu_seconds() {
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
+
+/// One peel run (one seed), in the steps run() calls: the scene and its masses, the rates (time
+/// step, dissipation, drag, pull velocity), the integrator with its grips and bond breaking, then
+/// the pull with its output rows and snapshots, and the summary.
+class PeelSeed {
+ public:
+  PeelSeed(const PeelConfig& c, std::uint64_t seed, const PeelRunOptions& options)
+      : c_(c)
+      , seed_(seed)
+      , options_(options)
+      , ps_(build_peel_scene(c, seed))
+      , p_(ps_.scene.particles)
+      , bonds_(*ps_.bonds) {}
+
+  PeelRun run(std::chrono::steady_clock::time_point t0, double cpu0) {
+    run_.seed = seed_;
+    run_.n_particles = p_.size();
+    run_.n_bonds = static_cast<long>(bonds_.n_bonds());
+    set_masses();
+    choose_rates();
+    make_integrator();
+    set_output();
+    pull();
+    summarise();
+    run_.wall_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    run_.cpu_seconds = thread_cpu_seconds() - cpu0;
+    if (!options_.output_dir.empty())
+      run_.table.write_csv(options_.output_dir + "/peel_seed" + std::to_string(seed_) + ".csv");
+    return run_;
+  }
+
+ private:
+  void set_masses() {
+    mass_ = c_.particle_mass > 0.0
+                ? c_.particle_mass
+                : c_.density * 0.5 * c_.thickness * ps_.width * ps_.length /
+                      ps_.n_particles_per_layer;
+    p_.mass.setConstant(mass_);
+    run_.particle_mass = mass_;
+  }
+
+  /// The time step from the stiffest terms (sum of bounds), then gamma, then the drags (from
+  /// the arms' transverse wave speed at the energy-balance tension) and the pull velocity.
+  void choose_rates() {
+    double kbound = 0.0;
+    for (const auto& term : ps_.scene.terms)
+      kbound += term->stiffness_bound(p_.x);
+    const double dt0 = c_.time_step > 0.0
+                           ? c_.time_step
+                           : c_.time_step_safety * 2.0 * std::sqrt(mass_ / kbound);
+    pairs_ = std::make_unique<DpdPairForces>(all_pairs(ps_), 0.0, 0.0, seed_, c_.n_pair_threads);
+    double gamma = c_.dissipation_gamma;
+    if (gamma < 0.0) {
+      DpdPairForces probe(all_pairs(ps_), 1.0, 0.0, seed_);
+      const double zmax = 0.5 * probe.damping_bound(p_.size()); // largest pair count
+      gamma = c_.gamma_fraction * mass_ / (dt0 * std::max(1.0, zmax));
+    }
+    *pairs_ = DpdPairForces(all_pairs(ps_), gamma, c_.temperature_kBT, seed_, c_.n_pair_threads);
+    run_.gamma = gamma;
+    double mean_area = 0.0;
+    for (double a : ps_.bond_area)
+      mean_area += a / std::max<std::size_t>(1, ps_.bond_area.size());
+    const double g_est =
+        mean_area > 0.0 ? 0.5 * c_.k_mm_mean * c_.l_crit_mean * c_.l_crit_mean / mean_area : 0.0;
+    const double rho_a = mass_ * ps_.n_particles_per_layer / (ps_.width * ps_.length);
+    const double c_t = std::sqrt(0.5 * g_est / rho_a);
+    run_.wave_speed_estimate = c_t;
+    drag_ = c_.drag >= 0.0 ? c_.drag : c_.drag_factor * c_t / ps_.length;
+    grip_drag_ =
+        c_.grip_drag >= 0.0 ? c_.grip_drag : c_.grip_drag_factor * c_t / ps_.length;
+    run_.drag = drag_;
+    v_ = c_.pull_velocity;
+    if (!(v_ > 0.0) && c_.quasi_static_ratio > 0.0)
+      v_ = c_.quasi_static_ratio * c_t;
+    if (!(v_ > 0.0)) {
+      const double travel = c_.travel_per_step > 0.0 ? c_.travel_per_step : c_.l_crit_mean / 50.0;
+      v_ = travel / dt0;
+    }
+    run_.pull_velocity = v_;
+  }
+
+  /// The grips (moving apart at v along z, optionally free to slide in y), the tails held in y
+  /// if asked, and the integrator, whose steps break the overstretched layer bonds.
+  void make_integrator() {
+    std::vector<RigidDrive> drives(2);
+    drives[0].particles = ps_.grip[0];
+    drives[0].velocity = Eigen::Vector3d(0.0, 0.0, -v_);
+    drives[1].particles = ps_.grip[1];
+    drives[1].velocity = Eigen::Vector3d(0.0, 0.0, v_);
+    if (c_.grips_slide_in_y)
+      drives[0].prescribed = drives[1].prescribed = {true, false, true};
+    if (c_.hold_tail_in_y) {
+      for (int layer = 0; layer < 2; ++layer) {
+        RigidDrive tail;
+        tail.particles =
+            ps_.scene.mesh.topology.groups.at("layer" + std::to_string(layer) + "_y_max");
+        tail.prescribed = {false, true, false};
+        drives.push_back(tail);
+      }
+    }
+    VerletOptions vo;
+    vo.time_step = c_.time_step;
+    vo.safety = c_.time_step_safety;
+    vo.drag = drag_;
+    vo.drive_drag = grip_drag_;
+    // wlc_pow: kBT/p, k_p and h_t follow the current thickness (conventions §3: updated each
+    // step, frozen within a force evaluation; the audit books the jumps as coefficient work). The
+    // neo-Hookean network has no state-dependent coefficient.
+    if (c_.matrix.model == MatrixConfig::Model::wlc_pow)
+      vo.update_state_every = std::max(1, c_.update_state_every);
+    vv_ = std::make_unique<VelocityVerlet>(ps_.scene, pairs_.get(), drives, vo);
+    vv_->after_step = [this](long step) { return break_bonds(step); };
+    vv_->initialize();
+  }
+
+  /// Breaks the bonds beyond l_crit after a step; returns the energy they held, if any broke.
+  std::optional<double> break_bonds(long step) {
+    const double before = bonds_.total_broken_energy();
+    const int nb = bonds_.break_bonds(p_.x, step);
+    if (nb == 0)
+      return std::nullopt;
+    max_broken_ = std::max(max_broken_, nb);
+    for (std::size_t b = 0; b < bonds_.n_bonds(); ++b)
+      if (bonds_.broken_step(b) == step)
+        broken_area_ += ps_.bond_area[b];
+    pairs_->set_pairs(all_pairs(ps_));
+    return bonds_.total_broken_energy() - before;
+  }
+
+  /// The table's columns, the travel of a row, the snapshot writer; the first row and snapshot.
+  void set_output() {
+    const double full_travel_estimate =
+        std::max(ps_.length - ps_.precrack_length, c_.l0) + c_.release_travel;
+    end_travel_ = c_.end_displacement > 0.0 ? c_.end_displacement : full_travel_estimate;
+    row_travel_ = end_travel_ / std::max(2, c_.n_output_rows);
+    run_.table.columns = {"delamination_length_mm",
+                          "peel_force_per_width_mN_per_mm",
+                          "broken_bonds",
+                          "grip_displacement_mm",
+                          "time_s",
+                          "drive_work_mJ",
+                          "elastic_energy_mJ",
+                          "broken_energy_mJ",
+                          "dissipated_mJ",
+                          "kinetic_mJ",
+                          "audit_residual_mJ",
+                          "arm_stretch"};
+    // arm stretch: triangles at least two rows behind the front (the kink at the front is not
+    // arm)
+    arm_stretch_ = std::make_unique<ArmStretch>(ps_, 2.0 * c_.l0 / std::pow(2.0, c_.refinement));
+    add_row(force_per_width());
+    snap_dir_ = options_.snapshot_dir.empty() ? options_.output_dir : options_.snapshot_dir;
+    snapshots_ = c_.n_snapshots > 0 && !snap_dir_.empty() &&
+                 (options_.snapshot_seed == 0 || options_.snapshot_seed == seed_);
+    if (snapshots_)
+      vtk_ = std::make_unique<VtkSeriesWriter>(snap_dir_ + "/seed" + std::to_string(seed_));
+    maybe_snapshot(false);
+  }
+
+  double force_per_width() const {
+    return 0.5 * (vv_->drive_force(1).z() - vv_->drive_force(0).z()) / ps_.width;
+  }
+
+  void add_row(double mean_force) {
+    const EnergyAudit& a = vv_->audit();
+    const double travel = v_ * vv_->time();
+    const double front = (ps_.precrack_area + broken_area_) / ps_.width;
+    run_.table.add_row({front, mean_force, static_cast<double>(bonds_.n_broken()), travel,
+                        vv_->time(), a.drive_work, a.potential, a.broken, a.dissipated,
+                        a.kinetic - a.kinetic0, a.residual(), (*arm_stretch_)(p_.x, front)});
+    if (travel > 0.1 * end_travel_ && a.drive_work > 0.0)
+      run_.max_kinetic_fraction =
+          std::max(run_.max_kinetic_fraction, (a.kinetic - a.kinetic0) / a.drive_work);
+  }
+
+  void maybe_snapshot(bool force) {
+    if (!snapshots_)
+      return;
+    const double travel = v_ * vv_->time();
+    const double next =
+        c_.n_snapshots == 1 ? 0.0 : snapshot_ * end_travel_ / (c_.n_snapshots - 1);
+    if (snapshot_ < c_.n_snapshots && (travel >= next - 1e-12 || force)) {
+      std::ostringstream name;
+      name << snap_dir_ << "/peel_seed" << seed_ << "_snapshot" << std::setw(3)
+           << std::setfill('0') << snapshot_ << ".csv";
+      write_positions(name.str(), p_);
+      vtk_->write(ps_.scene, travel);
+      run_.snapshot_files.push_back(name.str());
+      ++snapshot_;
+    }
+  }
+
+  /// Steps until the end displacement, or until every bond is broken and the grips travelled
+  /// release_travel further; a row per row_travel (the force averaged over its steps).
+  void pull() {
+    double fsum = 0.0;
+    long fcount = 0;
+    double next_row = row_travel_;
+    double release_at = -1.0;
+    try {
+      while (vv_->n_steps() < c_.max_steps) {
+        vv_->step();
+        fsum += force_per_width();
+        ++fcount;
+        const double travel = v_ * vv_->time();
+        if (release_at < 0.0 && bonds_.n_broken() == bonds_.n_bonds())
+          release_at = travel;
+        const bool done = c_.end_displacement > 0.0
+                              ? travel >= c_.end_displacement
+                              : (release_at >= 0.0 && travel >= release_at + c_.release_travel);
+        if (travel >= next_row || done) {
+          add_row(fsum / std::max<long>(1, fcount));
+          fsum = 0.0;
+          fcount = 0;
+          next_row += row_travel_;
+        }
+        maybe_snapshot(done && snapshot_ == c_.n_snapshots - 1);
+        if (options_.verbose && vv_->n_steps() % 10000 == 0)
+          std::cerr << "peel seed " << seed_ << ": step " << vv_->n_steps() << ", travel "
+                    << travel << " mm, broken " << bonds_.n_broken() << "/" << bonds_.n_bonds()
+                    << "\n";
+        if (done)
+          break;
+      }
+    } catch (const std::exception& e) {
+      throw std::runtime_error("peel seed " + std::to_string(seed_) + ": " + e.what());
+    }
+  }
+
+  void summarise() {
+    run_.audit = vv_->audit();
+    run_.n_broken = static_cast<long>(bonds_.n_broken());
+    run_.broken_area = broken_area_;
+    run_.interface_toughness =
+        broken_area_ > 0.0 ? bonds_.total_broken_energy() / broken_area_ : 0.0;
+    run_.n_steps = vv_->n_steps();
+    run_.max_broken_in_one_step = max_broken_;
+    run_.time_step = vv_->time_step();
+    run_.max_step_ratio = vv_->max_step_ratio();
+    run_.fully_released = bonds_.n_broken() == bonds_.n_bonds();
+  }
+
+  const PeelConfig& c_;
+  const std::uint64_t seed_;
+  const PeelRunOptions& options_;
+  PeelScene ps_;
+  Particles& p_;
+  LayerBonds& bonds_;
+  PeelRun run_;
+  double mass_ = 0.0, drag_ = 0.0, grip_drag_ = 0.0, v_ = 0.0;
+  std::unique_ptr<DpdPairForces> pairs_;
+  std::unique_ptr<VelocityVerlet> vv_;
+  double broken_area_ = 0.0;
+  int max_broken_ = 0;
+  double end_travel_ = 0.0, row_travel_ = 0.0;
+  std::unique_ptr<ArmStretch> arm_stretch_;
+  std::string snap_dir_;
+  bool snapshots_ = false;
+  int snapshot_ = 0;
+  std::unique_ptr<VtkSeriesWriter> vtk_;
+};
+
 } // namespace
 
 PeelRun run_peel_seed(const PeelConfig& c, std::uint64_t seed, const PeelRunOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   const double cpu0 = thread_cpu_seconds();
-  PeelScene ps = build_peel_scene(c, seed);
-  Particles& p = ps.scene.particles;
-  PeelRun run;
-  run.seed = seed;
-  run.n_particles = p.size();
-  run.n_bonds = static_cast<long>(ps.bonds->n_bonds());
-
-  const double mass = c.particle_mass > 0.0 ? c.particle_mass
-                                            : c.density * 0.5 * c.thickness * ps.width * ps.length /
-                                                  ps.n_particles_per_layer;
-  p.mass.setConstant(mass);
-  run.particle_mass = mass;
-
-  // time step from the stiffest terms (sum of bounds), then gamma, then the pull velocity
-  double kbound = 0.0;
-  for (const auto& term : ps.scene.terms)
-    kbound += term->stiffness_bound(p.x);
-  const double dt0 =
-      c.time_step > 0.0 ? c.time_step : c.time_step_safety * 2.0 * std::sqrt(mass / kbound);
-  DpdPairForces pairs(all_pairs(ps), 0.0, 0.0, seed, c.n_pair_threads);
-  double gamma = c.dissipation_gamma;
-  if (gamma < 0.0) {
-    DpdPairForces probe(all_pairs(ps), 1.0, 0.0, seed);
-    const double zmax = 0.5 * probe.damping_bound(p.size()); // largest pair count
-    gamma = c.gamma_fraction * mass / (dt0 * std::max(1.0, zmax));
-  }
-  pairs = DpdPairForces(all_pairs(ps), gamma, c.temperature_kBT, seed, c.n_pair_threads);
-  run.gamma = gamma;
-  // transverse wave speed of an arm at the energy-balance tension
-  double mean_area = 0.0;
-  for (double a : ps.bond_area)
-    mean_area += a / std::max<std::size_t>(1, ps.bond_area.size());
-  const double g_est =
-      mean_area > 0.0 ? 0.5 * c.k_mm_mean * c.l_crit_mean * c.l_crit_mean / mean_area : 0.0;
-  const double rho_a = mass * ps.n_particles_per_layer / (ps.width * ps.length);
-  const double c_t = std::sqrt(0.5 * g_est / rho_a);
-  run.wave_speed_estimate = c_t;
-  const double drag = c.drag >= 0.0 ? c.drag : c.drag_factor * c_t / ps.length;
-  const double grip_drag = c.grip_drag >= 0.0 ? c.grip_drag : c.grip_drag_factor * c_t / ps.length;
-  run.drag = drag;
-  double v = c.pull_velocity;
-  if (!(v > 0.0) && c.quasi_static_ratio > 0.0)
-    v = c.quasi_static_ratio * c_t;
-  if (!(v > 0.0)) {
-    const double travel = c.travel_per_step > 0.0 ? c.travel_per_step : c.l_crit_mean / 50.0;
-    v = travel / dt0;
-  }
-  run.pull_velocity = v;
-
-  std::vector<RigidDrive> drives(2);
-  drives[0].particles = ps.grip[0];
-  drives[0].velocity = Eigen::Vector3d(0.0, 0.0, -v);
-  drives[1].particles = ps.grip[1];
-  drives[1].velocity = Eigen::Vector3d(0.0, 0.0, v);
-  if (c.grips_slide_in_y)
-    drives[0].prescribed = drives[1].prescribed = {true, false, true};
-  if (c.hold_tail_in_y) {
-    for (int layer = 0; layer < 2; ++layer) {
-      RigidDrive tail;
-      tail.particles = ps.scene.mesh.topology.groups.at("layer" + std::to_string(layer) + "_y_max");
-      tail.prescribed = {false, true, false};
-      drives.push_back(tail);
-    }
-  }
-  VerletOptions vo;
-  vo.time_step = c.time_step;
-  vo.safety = c.time_step_safety;
-  vo.drag = drag;
-  vo.drive_drag = grip_drag;
-  // wlc_pow: kBT/p, k_p and h_t follow the current thickness (conventions §3: updated each step,
-  // frozen within a force evaluation; the audit books the jumps as coefficient work). The
-  // neo-Hookean network has no state-dependent coefficient.
-  if (c.matrix.model == MatrixConfig::Model::wlc_pow)
-    vo.update_state_every = std::max(1, c.update_state_every);
-  VelocityVerlet vv(ps.scene, &pairs, drives, vo);
-
-  double broken_area = 0.0;
-  int max_broken = 0;
-  LayerBonds& bonds = *ps.bonds;
-  vv.after_step = [&](long step) -> std::optional<double> {
-    const double before = bonds.total_broken_energy();
-    const int nb = bonds.break_bonds(p.x, step);
-    if (nb == 0)
-      return std::nullopt;
-    max_broken = std::max(max_broken, nb);
-    for (std::size_t b = 0; b < bonds.n_bonds(); ++b)
-      if (bonds.broken_step(b) == step)
-        broken_area += ps.bond_area[b];
-    pairs.set_pairs(all_pairs(ps));
-    return bonds.total_broken_energy() - before;
-  };
-  vv.initialize();
-
-  const double full_travel_estimate =
-      std::max(ps.length - ps.precrack_length, c.l0) + c.release_travel;
-  const double end_travel = c.end_displacement > 0.0 ? c.end_displacement : full_travel_estimate;
-  const int n_rows = std::max(2, c.n_output_rows);
-  const double row_travel = end_travel / n_rows;
-  run.table.columns = {"delamination_length_mm",
-                       "peel_force_per_width_mN_per_mm",
-                       "broken_bonds",
-                       "grip_displacement_mm",
-                       "time_s",
-                       "drive_work_mJ",
-                       "elastic_energy_mJ",
-                       "broken_energy_mJ",
-                       "dissipated_mJ",
-                       "kinetic_mJ",
-                       "audit_residual_mJ",
-                       "arm_stretch"};
-  // arm stretch: triangles at least two rows behind the front (the kink at the front is not arm)
-  const ArmStretch arm_stretch(ps, 2.0 * c.l0 / std::pow(2.0, c.refinement));
-  auto force_per_width = [&] {
-    return 0.5 * (vv.drive_force(1).z() - vv.drive_force(0).z()) / ps.width;
-  };
-  auto add_row = [&](double mean_force) {
-    const EnergyAudit& a = vv.audit();
-    const double travel = v * vv.time();
-    const double front = (ps.precrack_area + broken_area) / ps.width;
-    run.table.add_row({front, mean_force, static_cast<double>(bonds.n_broken()), travel,
-                       vv.time(), a.drive_work, a.potential, a.broken, a.dissipated,
-                       a.kinetic - a.kinetic0, a.residual(), arm_stretch(p.x, front)});
-    if (travel > 0.1 * end_travel && a.drive_work > 0.0)
-      run.max_kinetic_fraction =
-          std::max(run.max_kinetic_fraction, (a.kinetic - a.kinetic0) / a.drive_work);
-  };
-  add_row(force_per_width());
-
-  int snapshot = 0;
-  const std::string snap_dir =
-      options.snapshot_dir.empty() ? options.output_dir : options.snapshot_dir;
-  const bool snapshots = c.n_snapshots > 0 && !snap_dir.empty() &&
-                         (options.snapshot_seed == 0 || options.snapshot_seed == seed);
-  std::unique_ptr<VtkSeriesWriter> vtk;
-  if (snapshots)
-    vtk = std::make_unique<VtkSeriesWriter>(snap_dir + "/seed" + std::to_string(seed));
-  auto maybe_snapshot = [&](bool force) {
-    if (!snapshots)
-      return;
-    const double travel = v * vv.time();
-    const double next = c.n_snapshots == 1 ? 0.0 : snapshot * end_travel / (c.n_snapshots - 1);
-    if (snapshot < c.n_snapshots && (travel >= next - 1e-12 || force)) {
-      std::ostringstream name;
-      name << snap_dir << "/peel_seed" << seed << "_snapshot" << std::setw(3) << std::setfill('0')
-           << snapshot << ".csv";
-      write_positions(name.str(), p);
-      vtk->write(ps.scene, travel);
-      run.snapshot_files.push_back(name.str());
-      ++snapshot;
-    }
-  };
-  maybe_snapshot(false);
-
-  double fsum = 0.0;
-  long fcount = 0;
-  double next_row = row_travel;
-  double release_at = -1.0;
-  try {
-    while (vv.n_steps() < c.max_steps) {
-      vv.step();
-      fsum += force_per_width();
-      ++fcount;
-      const double travel = v * vv.time();
-      if (release_at < 0.0 && bonds.n_broken() == bonds.n_bonds())
-        release_at = travel;
-      bool done = c.end_displacement > 0.0
-                      ? travel >= c.end_displacement
-                      : (release_at >= 0.0 && travel >= release_at + c.release_travel);
-      if (travel >= next_row || done) {
-        add_row(fsum / std::max<long>(1, fcount));
-        fsum = 0.0;
-        fcount = 0;
-        next_row += row_travel;
-      }
-      maybe_snapshot(done && snapshot == c.n_snapshots - 1);
-      if (options.verbose && vv.n_steps() % 10000 == 0)
-        std::cerr << "peel seed " << seed << ": step " << vv.n_steps() << ", travel " << travel
-                  << " mm, broken " << bonds.n_broken() << "/" << bonds.n_bonds() << "\n";
-      if (done)
-        break;
-    }
-  } catch (const std::exception& e) {
-    throw std::runtime_error("peel seed " + std::to_string(seed) + ": " + e.what());
-  }
-  run.audit = vv.audit();
-  run.n_broken = static_cast<long>(bonds.n_broken());
-  run.broken_area = broken_area;
-  run.interface_toughness = broken_area > 0.0 ? bonds.total_broken_energy() / broken_area : 0.0;
-  run.n_steps = vv.n_steps();
-  run.max_broken_in_one_step = max_broken;
-  run.time_step = vv.time_step();
-  run.max_step_ratio = vv.max_step_ratio();
-  run.fully_released = bonds.n_broken() == bonds.n_bonds();
-  run.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  run.cpu_seconds = thread_cpu_seconds() - cpu0;
-  if (!options.output_dir.empty())
-    run.table.write_csv(options.output_dir + "/peel_seed" + std::to_string(seed) + ".csv");
-  return run;
+  return PeelSeed(c, seed, options).run(t0, cpu0);
 }
 
 PeelResult run_peel(const PeelConfig& c, const PeelRunOptions& options) {

@@ -13,7 +13,7 @@ struct TermSelection {
   bool wlc_pow = false;          ///< matrix model wlc_pow
   bool area_constraint = false;  ///< wlc_pow with k_a != 0
   bool fibre_springs = false;    ///< layout != none
-  bool binding = false;          ///< with fibres
+  bool binding = false;          ///< with fibres and k_mf > 0
   bool luminal_pressure = false; ///< tube with a non-zero pressure somewhere on the load path
   bool edge_forces = false;      ///< sheet edge loads / tube axial force on the load path
   bool matrix_bending = false;   ///< matrix.bending_stiffness > 0
