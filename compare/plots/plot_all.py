@@ -47,7 +47,7 @@ def main(argv):
     for line in r.stdout.splitlines():
         print(line)
         n += 1
-    if r.returncode != 0:
+    if r.returncode not in (0, 3):  # 3: nothing rendered, its note says which package is missing
         print(f"plot_all: render_walls.py failed (exit {r.returncode})", file=sys.stderr)
     print(f"plot_all: {n} figures", file=sys.stderr)
     return 0

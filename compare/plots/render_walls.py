@@ -17,9 +17,12 @@ PATH: a case folder or a results folder (every case folder below it). Per folder
   along the peel front, the two layers coloured by the largest in-plane principal stress.
 
 Without a display (no DISPLAY) the script runs itself under xvfb-run (Debian's xvfb). Prints the
-PNG paths it wrote, one per line, and the render time of each on stderr.
+PNG paths it wrote, one per line, and the render time of each on stderr. Without VTK for Python
+or without a display and xvfb-run it renders nothing: one line "render_walls: no pictures: ..."
+naming the package to install on stderr, exit status 3.
 """
 
+import importlib.util
 import math
 import os
 import shutil
@@ -29,14 +32,24 @@ import xml.etree.ElementTree as ET
 
 import numpy as np
 
+NOT_RENDERED = 3  # exit status: nothing rendered, a package is missing
+
+
+def no_pictures(why):
+    print(f"render_walls: no pictures: {why}", file=sys.stderr)
+    sys.exit(NOT_RENDERED)
+
+
+if importlib.util.find_spec("vtkmodules") is None:
+    no_pictures(f"VTK for Python is missing for {sys.executable} (apt-get install python3-vtk9)")
+
 
 def relaunch_with_display(argv):
     if os.environ.get("DISPLAY") or os.environ.get("MESOWALL_NO_XVFB"):
         return
     xvfb = shutil.which("xvfb-run")
     if not xvfb:
-        print("render_walls: no DISPLAY and no xvfb-run (apt-get install xvfb)", file=sys.stderr)
-        sys.exit(1)
+        no_pictures("no DISPLAY and no xvfb-run (apt-get install xvfb)")
     os.environ["MESOWALL_NO_XVFB"] = "1"  # no second relaunch
     os.execv(xvfb, [xvfb, "-a", "-s", "-screen 0 1920x1080x24", sys.executable,
                     os.path.abspath(__file__)] + argv[1:])

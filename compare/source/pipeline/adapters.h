@@ -18,7 +18,8 @@ ModelResult thick_wall(const Case& c);
 ModelResult cauchy_born(const Case& c);
 /// The quasi-static DPD run; `vtk_directory` (empty: none) receives its VTK series.
 ModelResult dpd(const Case& c, const std::string& vtk_directory);
-/// The deal.II FE ("unavailable" unless MPI is initialised).
-ModelResult fe(const Case& c);
+/// The deal.II FE ("unavailable" unless MPI is initialised); `vtk_directory` (empty: none; rank
+/// 0's is used on every rank) receives its VTU series, one piece per MPI rank.
+ModelResult fe(const Case& c, const std::string& vtk_directory);
 
 } // namespace mesowall::compare::adapters

@@ -84,7 +84,7 @@ void finish_case(CaseRun& run, const RunOptions& options, bool write,
   // before summary.json is written, which reports it
   run.elapsed_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  if (options.write && write)
+  if (options.write && write && writes_case_folders())
     run.output_dir = write_case_outputs(run, options.out_dir);
   else if (options.write)
     drop_staged_outputs(options.out_dir, run.c.name);

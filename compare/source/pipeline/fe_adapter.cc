@@ -10,6 +10,8 @@
 
 #include <mpi.h>
 
+#include <filesystem>
+
 namespace mesowall::compare::adapters {
 
 namespace {
@@ -80,9 +82,25 @@ void wall_force_as_load(Table& t) {
       row[0] = row[static_cast<std::size_t>(w)];
 }
 
+/// Rank 0's `dir` on every rank (a staging folder is named after rank 0's process), created;
+/// every rank then writes its piece of each load step there.
+std::string shared_output_folder(std::string dir) {
+  int rank = 0, n = static_cast<int>(dir.size());
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  MPI_Bcast(&n, 1, MPI_INT, 0, MPI_COMM_WORLD);
+  dir.resize(static_cast<std::size_t>(n));
+  MPI_Bcast(dir.data(), n, MPI_CHAR, 0, MPI_COMM_WORLD);
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  MPI_Barrier(MPI_COMM_WORLD);
+  if (!std::filesystem::is_directory(dir))
+    throw std::runtime_error("cannot create " + dir + ": " + ec.message());
+  return dir;
+}
+
 } // namespace
 
-ModelResult fe(const Case& c) {
+ModelResult fe(const Case& c, const std::string& vtk_directory) {
   ModelResult r;
   r.model = Model::fe;
   int mpi = 0;
@@ -92,14 +110,21 @@ ModelResult fe(const Case& c) {
     r.message = "MPI is not initialised (the FE runs inside the mesowall program)";
     return r;
   }
+  const std::string output_dir = vtk_directory.empty() ? "" : shared_output_folder(vtk_directory);
   fe::FeRun run;
   if (c.is_tube()) {
-    run = fe::solve_tube(tube_problem(c), MPI_COMM_WORLD);
+    fe::FeTubeProblem p = tube_problem(c);
+    p.options.output_dir = output_dir;
+    run = fe::solve_tube(p, MPI_COMM_WORLD);
     if (c.loading.protocol == Protocol::axial_force)
       wall_force_as_load(run.table);
   } else {
-    run = fe::solve_sheet(sheet_problem(c), MPI_COMM_WORLD);
+    fe::FeSheetProblem p = sheet_problem(c);
+    p.options.output_dir = output_dir;
+    run = fe::solve_sheet(p, MPI_COMM_WORLD);
   }
+  if (!output_dir.empty()) // every rank's last piece is in place before rank 0 moves the folder
+    MPI_Barrier(MPI_COMM_WORLD);
   r.n_dofs = run.n_dofs;
   r.n_cells = run.n_cells;
   r.iterations = run.newton_iterations;

@@ -29,10 +29,10 @@ ModelResult run_adapter(const Case& c, Model m, const RunOptions& options) {
   case Model::cauchy_born:
     return adapters::cauchy_born(c);
   case Model::dpd:
-    return adapters::dpd(
-        c, options.write ? vtk_staging(options.out_dir, c.name, Model::dpd).string() : "");
-  case Model::fe:
-    return adapters::fe(c);
+  case Model::fe: {
+    const std::string vtk = options.write ? vtk_staging(options.out_dir, c.name, m).string() : "";
+    return m == Model::dpd ? adapters::dpd(c, vtk) : adapters::fe(c, vtk);
+  }
   }
   throw std::logic_error("run_model: unknown model");
 }

@@ -5,6 +5,7 @@
 
 #include "mesowall/compare/cauchy_born.h"
 
+#include <mpi.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -172,13 +173,43 @@ Json summary_json(const CaseRun& run) {
 }
 
 std::string vtk_folder(Model m) {
-  return m == Model::dpd ? "vtk" : "vtk_" + to_string(m);
+  switch (m) {
+  case Model::dpd:
+    return "vtk";
+  case Model::fe:
+    return "fe";
+  default:
+    return "vtk_" + to_string(m);
+  }
 }
 
 fs::path vtk_staging(const std::string& out_dir, const std::string& name, Model m) {
-  const std::string pid = std::to_string(::getpid());
-  return fs::path(out_dir) /
-         (m == Model::dpd ? "." + name + ".vtk-" + pid : "." + name + "." + vtk_folder(m) + "-" + pid);
+  return fs::path(out_dir) / ("." + name + "." + vtk_folder(m) + "-" + std::to_string(::getpid()));
+}
+
+void link_staged_outputs(const std::string& out_dir, Model m, const std::string& from,
+                         const std::string& to) {
+  const fs::path src = vtk_staging(out_dir, from, m), dst = vtk_staging(out_dir, to, m);
+  std::error_code ec;
+  if (!fs::exists(src, ec))
+    return;
+  fs::remove_all(dst, ec);
+  fs::copy(src, dst, fs::copy_options::recursive | fs::copy_options::create_hard_links, ec);
+  if (ec) { // another file system: copy the bytes
+    fs::remove_all(dst, ec);
+    fs::copy(src, dst, fs::copy_options::recursive, ec);
+  }
+}
+
+bool writes_case_folders() {
+  int initialised = 0, finalised = 0;
+  MPI_Initialized(&initialised);
+  MPI_Finalized(&finalised);
+  if (!initialised || finalised)
+    return true;
+  int rank = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  return rank == 0;
 }
 
 void drop_staged_outputs(const std::string& out_dir, const std::string& name) {

@@ -3,9 +3,11 @@
 
 #include "mesowall/compare/calibrate.h"
 #include "mesowall/compare/case_parser.h"
-#include "mesowall/compare/pipeline/peel_run.h"
 #include "mesowall/compare/pipeline/case_run.h"
 #include "mesowall/compare/pipeline/commands.h"
+#include "mesowall/compare/pipeline/outputs.h"
+#include "mesowall/compare/pipeline/peel_run.h"
+#include "mesowall/compare/report/report.h"
 
 #include <cstdlib>
 #include <filesystem>
@@ -34,6 +36,7 @@ int run_peel(const CommandOptions& o, std::ostream& out) {
   po.progress = [&](const std::string& s) { out << s << std::endl; };
   const PeelCaseRun run = run_peel_case(pc, po);
   out << "wrote " << run.output_dir << std::endl;
+  make_wall_pictures(run.output_dir); // peel_surface.png beside peel_strip.png
   return 0;
 }
 
@@ -46,13 +49,17 @@ int run_command(const CommandOptions& o, std::ostream& out) {
   RunOptions ro;
   ro.out_dir = o.out;
   ro.models = o.models;
-  ro.progress = [&](const std::string& s) { out << s << std::endl; };
+  if (writes_case_folders()) // under mpirun: rank 0 speaks for all
+    ro.progress = [&](const std::string& s) { out << s << std::endl; };
   const CaseRun run = run_case(c, ro);
-  out << "wrote " << run.output_dir << " (" << std::fixed << std::setprecision(2)
-      << run.wall_seconds << " s)" << std::endl;
   bool failed = false;
   for (const auto& r : run.runs)
     failed = failed || r.status == "failed";
+  if (writes_case_folders()) {
+    out << "wrote " << run.output_dir << " (" << std::fixed << std::setprecision(2)
+        << run.wall_seconds << " s)" << std::endl;
+    make_plots(run.output_dir); // figure.png, difference.png, walls.png
+  }
   return failed ? 1 : 0;
 }
 

@@ -4,6 +4,8 @@
 
 #include "mesowall/compare/pipeline/scheduler.h"
 
+#include "mesowall/compare/pipeline/outputs.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -174,6 +176,9 @@ class Batch {
       for (int d : t.reused_by) {
         ModelResult copy = r; // equal inputs: the table is already in the output contract
         copy.reused_from = cases_[t.case_index].name;
+        if (options_.write && written(t.case_index) && written(task(d).case_index))
+          link_staged_outputs(options_.out_dir, t.model, copy.reused_from,
+                              cases_[task(d).case_index].name);
         if (options_.progress)
           options_.progress(progress_line(cases_[task(d).case_index], copy));
         store(task(d), std::move(copy), finished);

@@ -214,6 +214,8 @@ class Verify {
   void write_report_files(const ReportData& data) {
     compare::write_report(o_.out, data);
     out_ << "report: " << (fs::path(o_.out) / "report.md").string() << std::endl;
+    if (make_report_page(o_.out))
+      out_ << "report page: " << (fs::path(o_.out) / "report.html").string() << std::endl;
     const std::string table = results_table(data);
     const std::string table_file = (fs::path(o_.out) / "results_table.md").string();
     write_file_atomically(table_file, table);

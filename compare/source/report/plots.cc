@@ -7,6 +7,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 
 namespace mesowall::compare {
@@ -36,6 +37,29 @@ std::string find_plot_script(const std::string& name) {
   return {};
 }
 
+namespace {
+
+/// The first line of the file that starts with `prefix` (empty if none).
+std::string line_starting_with(const std::string& path, const std::string& prefix) {
+  std::ifstream in(path);
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind(prefix, 0) == 0)
+      return line;
+  return {};
+}
+
+/// render_walls.py's line when it rendered nothing for want of VTK or a display, as a note on
+/// stderr; false if there is no such line.
+bool print_missing_renderer_note(const std::string& log) {
+  const std::string note = line_starting_with(log, "render_walls: no pictures");
+  if (!note.empty())
+    std::cerr << "note: the walls were not rendered (no walls.png / peel_surface.png); " << note
+              << "\n";
+  return !note.empty();
+}
+
+} // namespace
+
 bool make_plots(const std::string& dir) {
   const std::string log = dir + "/plots.log";
   const int rc = run_plot_script("plot_all.py", {dir}, log);
@@ -44,6 +68,30 @@ bool make_plots(const std::string& dir) {
   else if (rc != 0)
     std::cerr << "make_plots: plot_all.py " << dir << " failed (exit " << rc << "), see " << log
               << "\n";
+  else
+    print_missing_renderer_note(log);
+  return rc == 0;
+}
+
+bool make_wall_pictures(const std::string& dir) {
+  const std::string log = dir + "/render_walls.log";
+  const int rc = run_plot_script("render_walls.py", {dir}, log);
+  if (rc == -1)
+    std::cerr << "make_wall_pictures: compare/plots/render_walls.py not found (set "
+                 "MESOWALL_PLOTS)\n";
+  else if (!print_missing_renderer_note(log) && rc != 0)
+    std::cerr << "make_wall_pictures: render_walls.py " << dir << " failed, see " << log << "\n";
+  return rc == 0;
+}
+
+bool make_report_page(const std::string& dir) {
+  const std::string log = dir + "/report_html.log";
+  const int rc = run_plot_script("report_html.py", {dir}, log);
+  if (rc == -1)
+    std::cerr << "make_report_page: compare/plots/report_html.py not found (set MESOWALL_PLOTS)\n";
+  else if (rc != 0)
+    std::cerr << "make_report_page: report_html.py " << dir << " failed (exit " << rc << "), see "
+              << log << "\n";
   return rc == 0;
 }
 

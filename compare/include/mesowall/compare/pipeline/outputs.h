@@ -26,8 +26,19 @@ Json summary_json(const CaseRun& run);
 /// moves it into DIR/<case>/<vtk_folder(m)>.
 std::filesystem::path vtk_staging(const std::string& out_dir, const std::string& name, Model m);
 
-/// The folder of model m's VTK series inside a case folder ("vtk" for the DPD).
+/// The folder of model m's VTK series inside a case folder ("vtk" for the DPD, "fe" for the FE).
 std::string vtk_folder(Model m);
+
+/// Case `to` reuses model m's result of case `from`: gives it a copy (hard links where the file
+/// system allows) of the series m staged for `from`. Never throws: on an I/O error `to` has no
+/// such series.
+void link_staged_outputs(const std::string& out_dir, Model m, const std::string& from,
+                         const std::string& to);
+
+/// True on the process that writes case folders and plots: MPI rank 0 of MPI_COMM_WORLD, or a
+/// process without MPI. (Under mpirun every rank runs the command; the FE's ranks write their
+/// pieces into rank 0's staging folder.)
+bool writes_case_folders();
 
 /// Writes run's CSVs, the staged VTK series and summary.json into out_dir/<case>/ atomically
 /// (assembled under a temporary name, then renamed into place); returns that folder. Throws

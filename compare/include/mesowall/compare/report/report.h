@@ -8,6 +8,7 @@
 ///   ReportData d = collect_results(dir, runs);    // errors from the runs' tables, studies
 ///   make_plots(dir);                               // compare/plots/plot_all.py
 ///   write_report(dir, d);                          // DIR/report.md
+///   make_report_page(dir);                         // DIR/report.html (report_html.py)
 
 #include "mesowall/common/table.h"
 #include "mesowall/compare/case.h"
@@ -112,8 +113,19 @@ ReportData collect_results(const std::string& dir, const std::vector<CaseRun>& r
 /// Runs compare/plots/plot_all.py on DIR with /usr/bin/python3 (the scripts are looked up in
 /// $MESOWALL_PLOTS, then compare/plots below the working directory and its parents, then next
 /// to the program's source tree). Returns false (and prints why on stderr) if it fails; the
-/// report is still written, without the missing figures.
+/// report is still written, without the missing figures. Without VTK for Python or a display
+/// (xvfb) the walls are not rendered: a note on stderr says so, and the plots still succeed.
 bool make_plots(const std::string& dir);
+
+/// Runs compare/plots/render_walls.py on DIR (a case folder or a results folder): walls.png
+/// per tube or sheet case, peel_surface.png per peel case. Without VTK for Python or a display
+/// (xvfb) it prints a note on stderr and returns false; a run never fails for it.
+bool make_wall_pictures(const std::string& dir);
+
+/// Runs compare/plots/report_html.py on DIR: DIR/report.html, the self-contained page of
+/// DIR/report.md (its output in DIR/report_html.log). Returns false (and prints why on stderr)
+/// if it fails; a figure the report names but that is missing stops the page.
+bool make_report_page(const std::string& dir);
 
 /// Runs compare/plots/<script> with the arguments, its output to `log`; returns its exit code
 /// (-1 if the script is not found).
