@@ -32,9 +32,12 @@ if(MESOWALL_WITH_DEALII)
   add_subdirectory(compare)
 endif()
 
-# The report page in headless Chromium (tests/tools/test_report_page.py: compare/plots/
-# report_html.py, every image decoded; a missing figure stops the page).
-add_test(NAME compare-report-page-in-chromium
-         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/tools/test_report_page.py
-         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-set_tests_properties(compare-report-page-in-chromium PROPERTIES LABELS compare TIMEOUT 300)
+# The report page of a cheap verify in headless Chromium (tests/tools/test_report_page.py: the
+# report.html verify writes, every image decoded; a missing figure stops the page).
+if(TARGET mesowall)
+  add_test(NAME compare-report-page-in-chromium
+           COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/tools/test_report_page.py
+                   $<TARGET_FILE:mesowall>
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(compare-report-page-in-chromium PROPERTIES LABELS compare TIMEOUT 300)
+endif()

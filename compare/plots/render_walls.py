@@ -22,15 +22,13 @@ or without a display and xvfb-run it renders nothing: one line "render_walls: no
 naming the package to install on stderr, exit status 3.
 """
 
-import importlib.util
+import importlib
 import math
 import os
 import shutil
 import sys
 import time
 import xml.etree.ElementTree as ET
-
-import numpy as np
 
 NOT_RENDERED = 3  # exit status: nothing rendered, a package is missing
 
@@ -40,8 +38,15 @@ def no_pictures(why):
     sys.exit(NOT_RENDERED)
 
 
-if importlib.util.find_spec("vtkmodules") is None:
-    no_pictures(f"VTK for Python is missing for {sys.executable} (apt-get install python3-vtk9)")
+for module, package in (("numpy", "python3-numpy"), ("vtkmodules.vtkRenderingOpenGL2",
+                                                     "python3-vtk9")):
+    try:
+        importlib.import_module(module)
+    except ImportError as e:
+        no_pictures(f"{module} cannot be imported by {sys.executable}: {e} "
+                    f"(apt-get install {package})")
+
+import numpy as np  # noqa: E402
 
 
 def relaunch_with_display(argv):

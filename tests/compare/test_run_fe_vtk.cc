@@ -2,14 +2,14 @@
 /// VTU series into the case folder, `fe/fe.pvd` over one `fe_NNNN.pvtu` per load step, every
 /// file loaded by VTK's own readers (tests/tools/check_vtk.py) with the displacement, Cauchy
 /// stress, J, fibre stretches and material id; under `mpirun -np 2` each record has one piece per
-/// rank. The run also leaves walls.png and figure.png, and no staging folder.
+/// rank. The run also leaves walls.png and figure.png, and no staging folder; without VTK for
+/// Python it still succeeds, with a note instead of walls.png.
 
 #include <gtest/gtest.h>
 
 #include "../tools/vtk_check_support.h"
 #include "case_text_support.h"
 
-#include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -27,24 +27,7 @@ namespace {
 
 constexpr int kSteps = 2; // loads 0, 5, 10 kPa: three records
 
-struct Command {
-  int status = -1;
-  std::string output;
-};
-
-/// Runs a shell command line, stdout and stderr together.
-Command run(const std::string& line) {
-  Command r;
-  FILE* p = popen((line + " 2>&1").c_str(), "r");
-  if (!p)
-    return r;
-  std::array<char, 4096> buf{};
-  while (fgets(buf.data(), static_cast<int>(buf.size()), p))
-    r.output += buf.data();
-  const int rc = pclose(p);
-  r.status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-  return r;
-}
+using mesowall::test::run_shell;
 
 std::string read_all(const fs::path& p) {
   std::ifstream in(p);
@@ -112,8 +95,8 @@ void expect_only_the_case_folder(const Folder& f) {
 
 TEST(RunFeVtk, SerialRunWritesTheFeSeriesAndTheWallPicturesIntoTheCaseFolder) {
   const Folder f("serial");
-  const Command c = run(std::string("'") + MESOWALL_EXE + "' run '" + f.prm.string() +
-                        "' --model dpd,fe --out '" + f.out.string() + "'");
+  const auto c = run_shell(std::string("'") + MESOWALL_EXE + "' run '" + f.prm.string() +
+                           "' --model dpd,fe --out '" + f.out.string() + "'");
   ASSERT_EQ(c.status, 0) << c.output;
   expect_fe_series(f.case_dir(), 1);
   EXPECT_TRUE(fs::is_regular_file(f.case_dir() / "vtk" / "surface.pvd"));
@@ -127,7 +110,7 @@ TEST(RunFeVtk, TwoMpiRanksWriteOnePiecePerRankIntoOneSeries) {
   GTEST_SKIP() << "no mpirun";
 #else
   const Folder f("mpi");
-  const Command c = run(
+  const auto c = run_shell(
       std::string("OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMP_NUM_THREADS=1 '") +
       MESOWALL_MPIRUN + "' --allow-run-as-root --oversubscribe -np 2 '" + MESOWALL_EXE + "' run '" +
       f.prm.string() + "' --model fe --out '" + f.out.string() + "'");
@@ -136,4 +119,20 @@ TEST(RunFeVtk, TwoMpiRanksWriteOnePiecePerRankIntoOneSeries) {
   EXPECT_TRUE(is_png(f.case_dir() / "walls.png")) << c.output;
   expect_only_the_case_folder(f);
 #endif
+}
+
+TEST(RunPictures, WithoutVtkForPythonTheRunSucceedsWithANoteAndWithoutTheWallsPicture) {
+  const Folder f("no_vtk");
+  const fs::path fake = f.root / "python" / "vtkmodules"; // an installation that cannot import
+  fs::create_directories(fake);
+  std::ofstream(fake / "__init__.py") << "raise ImportError('not installed')\n";
+  const auto c =
+      run_shell("PYTHONPATH='" + (f.root / "python").string() + "' '" + MESOWALL_EXE + "' run '" +
+                f.prm.string() + "' --model dpd --out '" + f.out.string() + "'");
+  ASSERT_EQ(c.status, 0) << c.output;
+  EXPECT_NE(c.output.find("note: the walls were not rendered"), std::string::npos) << c.output;
+  EXPECT_NE(c.output.find("apt-get install python3-vtk9"), std::string::npos) << c.output;
+  EXPECT_FALSE(fs::exists(f.case_dir() / "walls.png"));
+  EXPECT_TRUE(is_png(f.case_dir() / "figure.png")) << c.output;
+  EXPECT_TRUE(fs::is_regular_file(f.case_dir() / "vtk" / "surface.pvd"));
 }

@@ -1,58 +1,25 @@
 #!/usr/bin/python3
-"""report_html.py makes a page that headless Chromium shows with every image decoded; a figure
-that is missing stops it (no page with a broken image is written); the Chromium probe itself
-sees a broken image when there is one. Run by ctest (compare-report-page-in-chromium)."""
+"""The page `mesowall verify` writes (report.html beside report.md, through report_html.py) shows
+every image decoded in headless Chromium, the walls picture among them; a figure that is missing
+stops the page (no page with a broken image is written); the Chromium probe itself sees a broken
+image when there is one. Run by ctest (compare-report-page-in-chromium) as
+
+    /usr/bin/python3 tests/tools/test_report_page.py MESOWALL_PROGRAM
+
+on a cheap verify: one shipped case (the table-1 tube, alpha = 30 deg) with every model."""
 
 import os
+import re
 import shutil
 import subprocess
 import sys
 import tempfile
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 PAGE = os.path.join(ROOT, "compare", "plots", "report_html.py")
 CHECK = os.path.join(HERE, "check_html.py")
-
-REPORT = """# mesowall verification report
-
-Command: `mesowall verify --quick` with 2 threads; models took 60.1 s wall.
-
-Contents: [goals](#goals) · [decomposition](#error-decomposition-conventions-43)
-
-- goals met: **1 of 2**
-
-## Goals
-
-| case | quantity | error | pass |
-|---|---|---|---|
-| tube_x | lambda_z | 0.1 % | pass |
-| sheet_y | lambda_x | 9 % | **FAIL** |
-
-## Error decomposition (conventions §4.3)
-
-```
-level  particles  error
-0      520        1.0e-2
-```
-
-## Figures
-
-### tube_x
-
-![figure](tube_x/figure.png)
-
-![walls](tube_x/walls.png)
-
-### sheet_y
-
-![difference](sheet_y/difference.svg)
-"""
+CASE = "tube_a30_neo_hookean"
 
 
 def run(cmd):
@@ -62,28 +29,30 @@ def run(cmd):
     return r.returncode
 
 
-def main():
+def main(argv):
+    if len(argv) != 2:
+        print(__doc__, file=sys.stderr)
+        return 2
     failures = []
     d = tempfile.mkdtemp(prefix="mesowall-report-page-")
     try:
-        for case, name in (("tube_x", "figure.png"), ("tube_x", "walls.png"),
-                           ("sheet_y", "difference.svg")):
-            os.makedirs(os.path.join(d, case), exist_ok=True)
-            fig, ax = plt.subplots(figsize=(3, 2))
-            ax.plot([0, 1, 2], [0, 1, 4])
-            fig.savefig(os.path.join(d, case, name))
-            plt.close(fig)
-        with open(os.path.join(d, "report.md"), "w") as f:
-            f.write(REPORT)
-        # 1. The page: written, self-contained (no file reference), every image decodes.
-        if run([sys.executable, PAGE, d]) != 0:
-            failures.append("report_html.py failed on a complete report")
-        page = os.path.join(d, "report.html")
+        cases, out = os.path.join(d, "cases"), os.path.join(d, "out")
+        os.makedirs(cases)
+        shutil.copy(os.path.join(ROOT, "cases", CASE + ".prm"), cases)
+        # 1. The pipeline's page: written by verify, self-contained, every image decodes.
+        if run([argv[1], "verify", "--quick", "--cases", cases, "--out", out]) != 0:
+            failures.append("mesowall verify failed")
+        page = os.path.join(out, "report.html")
         text = open(page).read() if os.path.isfile(page) else ""
-        if text.count("<img") != 3 or text.count('src="data:image/') != 3:
-            failures.append("the page does not embed the 3 figures")
-        for needle in ("<table>", "<pre>", "<strong>FAIL</strong>", 'id="goals"'):
-            if needle not in text:
+        report = open(os.path.join(out, "report.md")).read() if text else ""
+        n_figures = len(re.findall(r"!\[[^\]]*\]\(", report))
+        if not text:
+            failures.append("verify wrote no report.html")
+        elif n_figures < 3 or text.count("<img") != n_figures \
+                or text.count('src="data:image/') != n_figures:
+            failures.append(f"the page does not embed the {n_figures} figures of report.md")
+        for needle in ("<table>", 'alt="walls"', 'alt="figure"'):
+            if text and needle not in text:
                 failures.append(f"the page lacks {needle}")
         moved = os.path.join(d, "elsewhere.html")  # self-contained: shows anywhere
         if os.path.isfile(page):
@@ -91,14 +60,18 @@ def main():
             if run([sys.executable, CHECK, moved]) != 0:
                 failures.append("chromium shows a broken image in the page")
         # 2. A missing figure stops the page.
-        os.remove(os.path.join(d, "tube_x", "walls.png"))
-        if run([sys.executable, PAGE, d]) == 0 or os.path.isfile(page):
-            failures.append("report_html.py wrote a page with a missing figure")
+        walls = os.path.join(out, CASE, "walls.png")
+        if os.path.isfile(walls):
+            os.remove(walls)
+            if run([sys.executable, PAGE, out]) == 0 or os.path.isfile(page):
+                failures.append("report_html.py wrote a page with a missing figure")
+        else:
+            failures.append(f"verify rendered no {walls}")
         # 3. The probe can fail: a page with a broken image.
-        broken = os.path.join(d, "broken.html")
+        broken = os.path.join(out, "broken.html")
         with open(broken, "w") as f:
             f.write('<!DOCTYPE html><html><body><img src="no-such.png" alt="gone">'
-                    '<img src="tube_x/figure.png" alt="ok"></body></html>')
+                    f'<img src="{CASE}/figure.png" alt="ok"></body></html>')
         if run([sys.executable, CHECK, broken, "--expect-broken", "1"]) != 0:
             failures.append("check_html.py did not count exactly one broken image")
     finally:
@@ -109,4 +82,4 @@ def main():
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(main(sys.argv))

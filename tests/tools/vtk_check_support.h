@@ -13,19 +13,16 @@
 
 namespace mesowall::test {
 
-/// Result of one checker run: exit status (0: every file loaded and carries its arrays) and
-/// everything it printed.
-struct VtkCheck {
+/// Result of a command: exit status and everything it printed (stdout and stderr).
+struct CommandOutput {
   int status = -1;
   std::string output;
 };
 
-/// Runs the checker on `args` (paths and --require KIND options, shell-quoted by the caller).
-inline VtkCheck check_vtk(const std::string& args) {
-  const std::string cmd = std::string("/usr/bin/python3 '") + MESOWALL_SOURCE_DIR +
-                          "/tests/tools/check_vtk.py' " + args + " 2>&1";
-  VtkCheck r;
-  FILE* p = popen(cmd.c_str(), "r");
+/// Runs a shell command line (shell-quoted by the caller), stderr into the output.
+inline CommandOutput run_shell(const std::string& line) {
+  CommandOutput r;
+  FILE* p = popen((line + " 2>&1").c_str(), "r");
   if (!p)
     return r;
   std::array<char, 4096> buf{};
@@ -34,6 +31,13 @@ inline VtkCheck check_vtk(const std::string& args) {
   const int rc = pclose(p);
   r.status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
   return r;
+}
+
+/// Runs the checker on `args` (paths and --require KIND options, shell-quoted by the caller);
+/// status 0: every file loaded and carries its arrays.
+inline CommandOutput check_vtk(const std::string& args) {
+  return run_shell(std::string("/usr/bin/python3 '") + MESOWALL_SOURCE_DIR +
+                   "/tests/tools/check_vtk.py' " + args);
 }
 
 } // namespace mesowall::test

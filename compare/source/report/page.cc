@@ -215,8 +215,9 @@ void work_precision_section(std::ostream& s, const std::string& dir, const Repor
 }
 
 void figures_section(std::ostream& s, const std::string& dir, const ReportData& data) {
-  s << "\n## Figures\n\nPer case: the paper-style figure (DPD points over the continuum curves) "
-       "and the difference of each model to the GOH membrane.\n\n";
+  s << "\n## Figures\n\nPer case: the paper-style figure (DPD points over the continuum curves), "
+       "the difference of each model to the GOH membrane, and the deformed DPD and FE walls at "
+       "the last load on one colour scale (walls.png).\n\n";
   bool any = false;
   for (const auto& c : data.cases) {
     const std::string imgs = images(dir, c.name, "");

@@ -58,41 +58,30 @@ bool print_missing_renderer_note(const std::string& log) {
   return !note.empty();
 }
 
+/// Runs compare/plots/<script> on `dir`, its output to dir/<log_name>; says on stderr why it
+/// failed (a missing renderer is a note). Returns its exit status (-1: script not found).
+int run_on_folder(const std::string& script, const std::string& dir, const std::string& log_name) {
+  const std::string log = dir + "/" + log_name;
+  const int rc = run_plot_script(script, {dir}, log);
+  if (rc == -1)
+    std::cerr << "mesowall: compare/plots/" << script << " not found (set MESOWALL_PLOTS)\n";
+  else if (!print_missing_renderer_note(log) && rc != 0)
+    std::cerr << "mesowall: " << script << " " << dir << " failed, see " << log << "\n";
+  return rc;
+}
+
 } // namespace
 
 bool make_plots(const std::string& dir) {
-  const std::string log = dir + "/plots.log";
-  const int rc = run_plot_script("plot_all.py", {dir}, log);
-  if (rc == -1)
-    std::cerr << "make_plots: compare/plots/plot_all.py not found (set MESOWALL_PLOTS)\n";
-  else if (rc != 0)
-    std::cerr << "make_plots: plot_all.py " << dir << " failed (exit " << rc << "), see " << log
-              << "\n";
-  else
-    print_missing_renderer_note(log);
-  return rc == 0;
+  return run_on_folder("plot_all.py", dir, "plots.log") == 0;
 }
 
 bool make_wall_pictures(const std::string& dir) {
-  const std::string log = dir + "/render_walls.log";
-  const int rc = run_plot_script("render_walls.py", {dir}, log);
-  if (rc == -1)
-    std::cerr << "make_wall_pictures: compare/plots/render_walls.py not found (set "
-                 "MESOWALL_PLOTS)\n";
-  else if (!print_missing_renderer_note(log) && rc != 0)
-    std::cerr << "make_wall_pictures: render_walls.py " << dir << " failed, see " << log << "\n";
-  return rc == 0;
+  return run_on_folder("render_walls.py", dir, "render_walls.log") == 0;
 }
 
 bool make_report_page(const std::string& dir) {
-  const std::string log = dir + "/report_html.log";
-  const int rc = run_plot_script("report_html.py", {dir}, log);
-  if (rc == -1)
-    std::cerr << "make_report_page: compare/plots/report_html.py not found (set MESOWALL_PLOTS)\n";
-  else if (rc != 0)
-    std::cerr << "make_report_page: report_html.py " << dir << " failed (exit " << rc << "), see "
-              << log << "\n";
-  return rc == 0;
+  return run_on_folder("report_html.py", dir, "report_html.log") == 0;
 }
 
 int run_plot_script(const std::string& script, const std::vector<std::string>& args,
