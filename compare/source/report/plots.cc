@@ -7,6 +7,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 
 namespace mesowall::compare {
@@ -36,15 +37,51 @@ std::string find_plot_script(const std::string& name) {
   return {};
 }
 
-bool make_plots(const std::string& dir) {
-  const std::string log = dir + "/plots.log";
-  const int rc = run_plot_script("plot_all.py", {dir}, log);
-  if (rc == -1)
-    std::cerr << "make_plots: compare/plots/plot_all.py not found (set MESOWALL_PLOTS)\n";
-  else if (rc != 0)
-    std::cerr << "make_plots: plot_all.py " << dir << " failed (exit " << rc << "), see " << log
+namespace {
+
+/// The first line of the file that starts with `prefix` (empty if none).
+std::string line_starting_with(const std::string& path, const std::string& prefix) {
+  std::ifstream in(path);
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind(prefix, 0) == 0)
+      return line;
+  return {};
+}
+
+/// render_walls.py's line when it rendered nothing for want of VTK or a display, as a note on
+/// stderr; false if there is no such line.
+bool print_missing_renderer_note(const std::string& log) {
+  const std::string note = line_starting_with(log, "render_walls: no pictures");
+  if (!note.empty())
+    std::cerr << "note: the walls were not rendered (no walls.png / peel_surface.png); " << note
               << "\n";
-  return rc == 0;
+  return !note.empty();
+}
+
+/// Runs compare/plots/<script> on `dir`, its output to dir/<log_name>; says on stderr why it
+/// failed (a missing renderer is a note). Returns its exit status (-1: script not found).
+int run_on_folder(const std::string& script, const std::string& dir, const std::string& log_name) {
+  const std::string log = dir + "/" + log_name;
+  const int rc = run_plot_script(script, {dir}, log);
+  if (rc == -1)
+    std::cerr << "mesowall: compare/plots/" << script << " not found (set MESOWALL_PLOTS)\n";
+  else if (!print_missing_renderer_note(log) && rc != 0)
+    std::cerr << "mesowall: " << script << " " << dir << " failed, see " << log << "\n";
+  return rc;
+}
+
+} // namespace
+
+bool make_plots(const std::string& dir) {
+  return run_on_folder("plot_all.py", dir, "plots.log") == 0;
+}
+
+bool make_wall_pictures(const std::string& dir) {
+  return run_on_folder("render_walls.py", dir, "render_walls.log") == 0;
+}
+
+bool make_report_page(const std::string& dir) {
+  return run_on_folder("report_html.py", dir, "report_html.log") == 0;
 }
 
 int run_plot_script(const std::string& script, const std::vector<std::string>& args,
