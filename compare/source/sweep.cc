@@ -7,6 +7,7 @@
 #include "mesowall/compare/case_parser.h"
 #include "mesowall/compare/pipeline/case_run.h"
 #include "mesowall/compare/pipeline/scheduler.h"
+#include "mesowall/compare/report/report.h"
 #include "mesowall/continuum/material/goh_material.h"
 #include "mesowall/continuum/membrane.h"
 
@@ -14,8 +15,8 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
-#include <functional>
 #include <fstream>
+#include <functional>
 #include <iomanip>
 #include <limits>
 #include <map>
@@ -35,7 +36,8 @@ constexpr double nan_value = std::numeric_limits<double>::quiet_NaN();
 /// specified bit for bit across standard libraries).
 class Stream {
  public:
-  explicit Stream(std::uint64_t seed) : s_(seed) {}
+  explicit Stream(std::uint64_t seed)
+      : s_(seed) {}
   std::uint64_t next() {
     std::uint64_t z = (s_ += 0x9E3779B97F4A7C15ull);
     z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
@@ -76,7 +78,8 @@ struct Draw {
 std::string case_text(const Draw& d, const std::string& name, const std::string& protocol,
                       double max_load, double fixed_pressure, int refinement) {
   std::ostringstream p;
-  p << "# Drawn by mesowall sweep (docs/verification-sweep.md); every entry not set is the default.\n";
+  p << "# Drawn by mesowall sweep (docs/verification-sweep.md); every entry not set is the "
+       "default.\n";
   p << "set name = " << name << "\n";
   p << "set models = dpd, membrane" << (d.wlc_pow ? ", cauchy_born" : "")
     << (d.tube ? ", thickwall, fe" : "") << "\n";
@@ -95,8 +98,8 @@ std::string case_text(const Draw& d, const std::string& name, const std::string&
   p << "  set mu0 = " << num(d.mu0) << " kPa\n";
   p << "  set alpha = " << num(d.alpha) << " deg\n";
   auto family = [&](const char* sub, const dpd::FibreLaw& f) {
-    p << "  subsection " << sub << "\n    set k1 = " << num(f.k1) << " kPa\n    set k2 = "
-      << num(f.k2) << "\n  end\n";
+    p << "  subsection " << sub << "\n    set k1 = " << num(f.k1)
+      << " kPa\n    set k2 = " << num(f.k2) << "\n  end\n";
   };
   family("diagonal fibres", d.diag);
   if (d.four_fibre) {
@@ -128,7 +131,8 @@ std::string case_text(const Draw& d, const std::string& name, const std::string&
 double fibre_exponent(const Draw& d, double l1, double l2) {
   const double a = d.alpha * pi / 180.0;
   auto s = [](const dpd::FibreLaw& f, double E) { return E > 0.0 ? f.k2 * E * E : 0.0; };
-  double m = s(d.diag, l1 * l1 * std::sin(a) * std::sin(a) + l2 * l2 * std::cos(a) * std::cos(a) - 1.0);
+  double m =
+      s(d.diag, l1 * l1 * std::sin(a) * std::sin(a) + l2 * l2 * std::cos(a) * std::cos(a) - 1.0);
   if (d.four_fibre)
     m = std::max({m, s(d.circ, l1 * l1 - 1.0), s(d.axial, l2 * l2 - 1.0)});
   return m;
@@ -164,7 +168,9 @@ SweepSample draw_one(Stream& rng, int index) {
   d.four_fibre = rng.chance(0.25);
   d.alpha = rng.uniform(5.0, 85.0);
   d.mu0 = rng.log_uniform(1.0, 50.0);
-  auto draw_law = [&]() { return dpd::FibreLaw{d.mu0 * rng.log_uniform(0.1, 1000.0), rng.log_uniform(0.01, 600.0)}; };
+  auto draw_law = [&]() {
+    return dpd::FibreLaw{d.mu0 * rng.log_uniform(0.1, 1000.0), rng.log_uniform(0.01, 600.0)};
+  };
   d.diag = draw_law();
   if (d.four_fibre) {
     d.circ = draw_law();
@@ -195,11 +201,11 @@ SweepSample draw_one(Stream& rng, int index) {
   }
   s.axial = d.axial_condition;
   // A provisional case gives the continuum material exactly as the runner builds it.
-  Case base = parse_case_string(case_text(d, s.name, d.tube ? "pressure" : "edge_force", 1.0, 0.0, 0),
-                                s.name + ".prm");
-  const continuum::GohMembraneLaw law(
-      continuum::GohMaterial(base.goh_parameters()), d.H,
-      d.tube ? continuum::GohMembraneLaw::Frame::tube : continuum::GohMembraneLaw::Frame::sheet);
+  Case base = parse_case_string(
+      case_text(d, s.name, d.tube ? "pressure" : "edge_force", 1.0, 0.0, 0), s.name + ".prm");
+  const continuum::GohMembraneLaw law(continuum::GohMaterial(base.goh_parameters()), d.H,
+                                      d.tube ? continuum::GohMembraneLaw::Frame::tube
+                                             : continuum::GohMembraneLaw::Frame::sheet);
   const double scale = d.mu0 * d.H / d.R;
   std::string protocol = "pressure";
   double max_load = 0.0, fixed_pressure = 0.0;
@@ -388,20 +394,15 @@ void summarise_sweep(SweepResult& r) {
   r.fe_lz = statistic(lz);
 }
 
-SweepResult run_sweep(const SweepOptions& o) {
-  const auto t0 = std::chrono::steady_clock::now();
-  SweepResult result;
-  result.options = o;
-  const fs::path dir = fs::path(o.out_dir) / "sweep";
-  fs::create_directories(dir / "cases");
-  const auto samples = draw_sweep_cases(o);
+namespace {
 
+/// Writes each drawn case as a case file and returns the cases to run: every draw at the paper's
+/// resolution, then (with o.refine) its DPD alone at 4x the particles, named <case>_r1.
+std::vector<Case> sweep_case_list(const std::vector<SweepSample>& samples, const SweepOptions& o,
+                                  const fs::path& dir) {
   std::vector<Case> cases;
   for (const auto& s : samples) {
-    {
-      std::ofstream f(dir / "cases" / (s.name + ".prm"));
-      f << s.prm_text;
-    }
+    std::ofstream(dir / "cases" / (s.name + ".prm")) << s.prm_text;
     Case c = s.c;
     if (!o.fe)
       c.models.erase(std::remove(c.models.begin(), c.models.end(), Model::fe), c.models.end());
@@ -415,130 +416,157 @@ SweepResult run_sweep(const SweepOptions& o) {
       f.models = {Model::dpd};
       cases.push_back(f);
     }
+  return cases;
+}
+
+/// Status, cause, cost and the errors of one DPD run against the reference (max over the path
+/// and per reported load) for the two stretches q.
+void judge_dpd(const ModelResult* d, const ModelResult* ref, const std::string (&q)[2],
+               std::string& status, std::string& cause, double& cpu, long& n_particles,
+               int& iterations, double (&err)[2], std::vector<double> (&at)[2]) {
+  status = classify(d);
+  cause = d && !d->ok() ? d->message : (d ? "" : "DPD not run");
+  if (d) {
+    cpu = d->cpu_seconds;
+    n_particles = d->n_particles;
+    for (int it : d->iterations)
+      iterations += it;
+  }
+  for (int i = 0; i < 2; ++i) {
+    err[i] = nan_value;
+    if (d && ref && ref->ok() && !d->table.rows.empty()) {
+      at[i] = errors_at_rows(d->table, ref->table, q[i]);
+      err[i] = max_finite(at[i]);
+    }
+  }
+}
+
+/// The FE against the thick wall (tubes): outer diameter and lambda_z, max over the path.
+void judge_fe(const CaseRun& run, SweepCaseResult& c) {
+  const ModelResult* fe = run.find(Model::fe);
+  const ModelResult* tw = run.find(Model::thickwall);
+  c.fe_status = fe ? fe->status : "not run";
+  if (fe) {
+    c.cpu_fe = fe->cpu_seconds;
+    if (!fe->ok())
+      c.cause += (c.cause.empty() ? "" : "; ") + std::string("FE: ") + fe->message;
+  }
+  if (fe && fe->ok() && tw && tw->ok()) {
+    c.fe_err_od = max_finite(errors_at_rows(fe->table, tw->table, "outer_diameter_mm"));
+    c.fe_err_lz = max_finite(errors_at_rows(fe->table, tw->table, "lambda_z"));
+  }
+}
+
+/// One drawn case's result from its run and (if any) its 4x DPD run.
+SweepCaseResult judge_case(const SweepSample& sample, const CaseRun& run, const CaseRun* fine) {
+  SweepCaseResult c;
+  c.sample = sample;
+  const bool tube = sample.c.is_tube();
+  const std::string q[2] = {tube ? "lambda_theta" : "lambda_x", tube ? "lambda_z" : "lambda_y"};
+  const Model ref_model = sample.c.matrix.model == dpd::MatrixConfig::Model::wlc_pow
+                              ? Model::cauchy_born
+                              : Model::membrane;
+  c.reference = to_string(ref_model);
+  const ModelResult* d = run.find(Model::dpd);
+  const ModelResult* ref = run.find(ref_model);
+  judge_dpd(d, ref, q, c.status, c.cause, c.cpu_dpd, c.n_particles, c.newton_iterations, c.err,
+            c.err_at_load);
+  if (d) {
+    const double maxl = sample.c.loads().back();
+    for (const auto& row : d->table.rows)
+      c.load_fraction.push_back(maxl > 0.0 ? row[0] / sample.c.load_in_output_unit(maxl) : 0.0);
+  }
+  if (fine) {
+    judge_dpd(fine->find(Model::dpd), ref, q, c.status_fine, c.cause_fine, c.cpu_dpd_fine,
+              c.n_particles_fine, c.newton_iterations_fine, c.err_fine, c.err_fine_at_load);
+    if (!fine->find(Model::dpd))
+      c.cause_fine.clear();
+    if (c.status == "converged" && c.status_fine == "converged")
+      for (int i = 0; i < 2; ++i)
+        if (!(c.err_fine[i] < c.err[i]) && std::max(c.err[i], c.err_fine[i]) > 1e-4)
+          c.error_falls = false;
+  }
+  if (tube)
+    judge_fe(run, c);
+  return c;
+}
+
+/// sweep.csv: one row per case (the draw, the outcome, the errors, the cost, the cause).
+void write_sweep_table(const SweepResult& result, const fs::path& file) {
+  std::ofstream f(file);
+  f << "case,kind,matrix,layout,axial,alpha_deg,R_mm,H_mm,R_over_H,mu0_kPa,k1_kPa,k2,"
+       "max_load,load_unit,target_stretch,reference,status,err_1,err_2,status_4x,err_1_4x,"
+       "err_2_4x,error_falls,fe_status,fe_err_od,fe_err_lz,n_particles,n_particles_4x,"
+       "newton_iterations,newton_iterations_4x,cpu_dpd_s,cpu_dpd_4x_s,cpu_fe_s,cause\n";
+  f << std::setprecision(8);
+  for (const auto& c : result.cases) {
+    const Case& cs = c.sample.c;
+    const bool tube = cs.is_tube();
+    f << c.sample.name << ',' << (tube ? "tube" : "sheet") << ','
+      << (cs.matrix.model == dpd::MatrixConfig::Model::wlc_pow ? "wlc_pow" : "neo_hookean") << ','
+      << (cs.fibres.layout == dpd::FibreConfig::Layout::four_fibre ? "four_fibre" : "two_fibre")
+      << ',' << c.sample.axial << ',' << cs.fibres.alpha_deg << ',' << cs.geometry.radius << ','
+      << cs.geometry.thickness << ','
+      << (tube ? cs.geometry.radius / cs.geometry.thickness : nan_value) << ',' << cs.matrix.mu0
+      << ',' << cs.fibres.diagonal.k1 << ',' << cs.fibres.diagonal.k2 << ','
+      << cs.load_in_output_unit(cs.loads().back()) << ',' << cs.load_column() << ','
+      << c.sample.target << ',' << c.reference << ',' << c.status << ',' << c.err[0] << ','
+      << c.err[1] << ',' << c.status_fine << ',' << c.err_fine[0] << ',' << c.err_fine[1] << ','
+      << (c.error_falls ? 1 : 0) << ',' << c.fe_status << ',' << c.fe_err_od << ',' << c.fe_err_lz
+      << ',' << c.n_particles << ',' << c.n_particles_fine << ',' << c.newton_iterations << ','
+      << c.newton_iterations_fine << ',' << c.cpu_dpd << ',' << c.cpu_dpd_fine << ',' << c.cpu_fe
+      << ',' << csv_escape(c.cause + (c.cause_fine.empty() ? "" : " | 4x: " + c.cause_fine))
+      << '\n';
+  }
+}
+
+/// sweep_loads.csv: the errors at every reported load (plots against load and fibre angle).
+void write_sweep_loads(const SweepResult& result, const fs::path& file) {
+  std::ofstream f(file);
+  f << "case,kind,alpha_deg,load_fraction,err_1,err_2,err_1_4x,err_2_4x\n" << std::setprecision(8);
+  for (const auto& c : result.cases)
+    for (std::size_t i = 0; i < c.load_fraction.size(); ++i) {
+      auto at = [&](const std::vector<double>& v) { return i < v.size() ? v[i] : nan_value; };
+      f << c.sample.name << ',' << (c.sample.c.is_tube() ? "tube" : "sheet") << ','
+        << c.sample.c.fibres.alpha_deg << ',' << c.load_fraction[i] << ',' << at(c.err_at_load[0])
+        << ',' << at(c.err_at_load[1]) << ',' << at(c.err_fine_at_load[0]) << ','
+        << at(c.err_fine_at_load[1]) << '\n';
+    }
+}
+
+/// sweep_errors.png from the two CSVs (compare/plots/plot_sweep.py); a note if it fails.
+void plot_sweep(const fs::path& dir, const std::function<void(const std::string&)>& progress) {
+  const int rc =
+      run_plot_script("plot_sweep.py", {dir.string()}, (dir / "plot_sweep.log").string());
+  if (rc != 0 && progress)
+    progress("note: no sweep_errors.png (plot_sweep.py: see " + (dir / "plot_sweep.log").string() +
+             ")");
+}
+
+} // namespace
+
+SweepResult run_sweep(const SweepOptions& o) {
+  const auto t0 = std::chrono::steady_clock::now();
+  SweepResult result;
+  result.options = o;
+  const fs::path dir = fs::path(o.out_dir) / "sweep";
+  fs::create_directories(dir / "cases");
+  const auto samples = draw_sweep_cases(o);
   RunOptions ro;
   ro.out_dir = (dir / "runs").string();
   ro.n_threads = o.n_threads;
   ro.progress = o.progress;
-  const auto runs = run_cases(cases, ro);
-
-  const std::size_t n = samples.size();
-  for (std::size_t k = 0; k < n; ++k) {
-    const CaseRun& run = runs[k];
-    const CaseRun* fine = o.refine ? &runs[n + k] : nullptr;
-    SweepCaseResult c;
-    c.sample = samples[k];
-    const bool tube = samples[k].c.is_tube();
-    const std::string q[2] = {tube ? "lambda_theta" : "lambda_x", tube ? "lambda_z" : "lambda_y"};
-    const Model ref_model =
-        samples[k].c.matrix.model == dpd::MatrixConfig::Model::wlc_pow ? Model::cauchy_born
-                                                                           : Model::membrane;
-    c.reference = to_string(ref_model);
-    const ModelResult* d = run.find(Model::dpd);
-    const ModelResult* ref = run.find(ref_model);
-    c.status = classify(d);
-    c.cause = d && !d->ok() ? d->message : (d ? "" : "DPD not run");
-    if (d) {
-      c.cpu_dpd = d->cpu_seconds;
-      c.n_particles = d->n_particles;
-      for (int it : d->iterations)
-        c.newton_iterations += it;
-    }
-    auto fill = [&](const ModelResult* m, double* err, std::vector<double>* at) {
-      for (int i = 0; i < 2; ++i) {
-        err[i] = nan_value;
-        if (m && ref && ref->ok() && !m->table.rows.empty()) {
-          at[i] = errors_at_rows(m->table, ref->table, q[i]);
-          err[i] = max_finite(at[i]);
-        }
-      }
-    };
-    fill(d, c.err, c.err_at_load);
-    if (d) {
-      const double maxl = samples[k].c.loads().back();
-      for (const auto& row : d->table.rows)
-        c.load_fraction.push_back(maxl > 0.0 ? row[0] / samples[k].c.load_in_output_unit(maxl)
-                                             : 0.0);
-    }
-    if (fine) {
-      const ModelResult* df = fine->find(Model::dpd);
-      c.status_fine = classify(df);
-      c.cause_fine = df && !df->ok() ? df->message : "";
-      if (df) {
-        c.cpu_dpd_fine = df->cpu_seconds;
-        c.n_particles_fine = df->n_particles;
-        for (int it : df->iterations)
-          c.newton_iterations_fine += it;
-      }
-      fill(df, c.err_fine, c.err_fine_at_load);
-      if (c.status == "converged" && c.status_fine == "converged")
-        for (int i = 0; i < 2; ++i)
-          if (!(c.err_fine[i] < c.err[i]) && std::max(c.err[i], c.err_fine[i]) > 1e-4)
-            c.error_falls = false;
-    }
-    if (tube) {
-      const ModelResult* fe = run.find(Model::fe);
-      const ModelResult* tw = run.find(Model::thickwall);
-      c.fe_status = fe ? fe->status : "not run";
-      if (fe) {
-        c.cpu_fe = fe->cpu_seconds;
-        if (!fe->ok())
-          c.cause += (c.cause.empty() ? "" : "; ") + std::string("FE: ") + fe->message;
-      }
-      if (fe && fe->ok() && tw && tw->ok()) {
-        c.fe_err_od = max_finite(errors_at_rows(fe->table, tw->table, "outer_diameter_mm"));
-        c.fe_err_lz = max_finite(errors_at_rows(fe->table, tw->table, "lambda_z"));
-      }
-    }
-    result.cases.push_back(std::move(c));
-  }
+  const auto runs = run_cases(sweep_case_list(samples, o, dir), ro);
+  for (std::size_t k = 0; k < samples.size(); ++k)
+    result.cases.push_back(
+        judge_case(samples[k], runs[k], o.refine ? &runs[samples.size() + k] : nullptr));
   summarise_sweep(result);
   result.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-
-  // The table: one row per case.
-  {
-    std::ofstream f(dir / "sweep.csv");
-    f << "case,kind,matrix,layout,axial,alpha_deg,R_mm,H_mm,R_over_H,mu0_kPa,k1_kPa,k2,"
-         "max_load,load_unit,target_stretch,reference,status,err_1,err_2,status_4x,err_1_4x,"
-         "err_2_4x,error_falls,fe_status,fe_err_od,fe_err_lz,n_particles,n_particles_4x,"
-         "newton_iterations,newton_iterations_4x,cpu_dpd_s,cpu_dpd_4x_s,cpu_fe_s,cause\n";
-    f << std::setprecision(8);
-    for (const auto& c : result.cases) {
-      const Case& cs = c.sample.c;
-      const bool tube = cs.is_tube();
-      f << c.sample.name << ',' << (tube ? "tube" : "sheet") << ','
-        << (cs.matrix.model == dpd::MatrixConfig::Model::wlc_pow ? "wlc_pow" : "neo_hookean")
-        << ',' << (cs.fibres.layout == dpd::FibreConfig::Layout::four_fibre ? "four_fibre" : "two_fibre")
-        << ',' << c.sample.axial << ',' << cs.fibres.alpha_deg << ',' << cs.geometry.radius << ','
-        << cs.geometry.thickness << ',' << (tube ? cs.geometry.radius / cs.geometry.thickness : nan_value)
-        << ',' << cs.matrix.mu0 << ',' << cs.fibres.diagonal.k1 << ',' << cs.fibres.diagonal.k2
-        << ',' << cs.load_in_output_unit(cs.loads().back()) << ',' << cs.load_column() << ','
-        << c.sample.target << ',' << c.reference << ',' << c.status << ',' << c.err[0] << ','
-        << c.err[1] << ',' << c.status_fine << ',' << c.err_fine[0] << ',' << c.err_fine[1] << ','
-        << (c.error_falls ? 1 : 0) << ',' << c.fe_status << ',' << c.fe_err_od << ','
-        << c.fe_err_lz << ',' << c.n_particles << ',' << c.n_particles_fine << ','
-        << c.newton_iterations << ',' << c.newton_iterations_fine << ',' << c.cpu_dpd << ','
-        << c.cpu_dpd_fine << ',' << c.cpu_fe << ',' << csv_escape(c.cause + (c.cause_fine.empty() ? "" : " | 4x: " + c.cause_fine))
-        << '\n';
-    }
-  }
-  // Errors per reported load (the plots of error against load and fibre angle).
-  {
-    std::ofstream f(dir / "sweep_loads.csv");
-    f << "case,kind,alpha_deg,load_fraction,err_1,err_2,err_1_4x,err_2_4x\n" << std::setprecision(8);
-    for (const auto& c : result.cases)
-      for (std::size_t i = 0; i < c.load_fraction.size(); ++i) {
-        auto at = [&](const std::vector<double>& v) { return i < v.size() ? v[i] : nan_value; };
-        f << c.sample.name << ',' << (c.sample.c.is_tube() ? "tube" : "sheet") << ','
-          << c.sample.c.fibres.alpha_deg << ',' << c.load_fraction[i] << ','
-          << at(c.err_at_load[0]) << ',' << at(c.err_at_load[1]) << ','
-          << at(c.err_fine_at_load[0]) << ',' << at(c.err_fine_at_load[1]) << '\n';
-      }
-  }
-  {
-    std::ofstream f(dir / "sweep.md");
-    f << sweep_report(result);
-  }
+  write_sweep_table(result, dir / "sweep.csv");
+  write_sweep_loads(result, dir / "sweep_loads.csv");
+  std::ofstream(dir / "sweep.md") << sweep_report(result);
+  plot_sweep(dir, o.progress);
   return result;
 }
 
@@ -572,14 +600,16 @@ std::string sweep_report(const SweepResult& r, const SweepGoals& g) {
   }
   row("FE outer diameter vs thick wall", r.fe_od, g.fe);
   row("FE lambda_z vs thick wall", r.fe_lz, g.fe);
-  s << "\nTubes with the FE above " << pct(g.fe) << " of the thick wall: " << r.n_fe_over << ".\n\n";
+  s << "\nTubes with the FE above " << pct(g.fe) << " of the thick wall: " << r.n_fe_over
+    << ".\n\n";
   s << "Reference of the DPD: the GOH membrane (neo_hookean matrix) or the Cauchy-Born membrane "
        "of the lattice (wlc_pow). Table: `sweep/sweep.csv`; errors per load: "
        "`sweep/sweep_loads.csv`; case files: `sweep/cases/`.\n\n";
   bool any = false;
   for (const auto& c : r.cases) {
-    const bool bad = c.status != "converged" || (r.options.refine && c.status_fine != "converged") ||
-                     !c.error_falls || (c.fe_status != "" && c.fe_status != "ok");
+    const bool bad = c.status != "converged" ||
+                     (r.options.refine && c.status_fine != "converged") || !c.error_falls ||
+                     (c.fe_status != "" && c.fe_status != "ok");
     if (!bad)
       continue;
     if (!any)
@@ -600,7 +630,7 @@ std::string sweep_report(const SweepResult& r, const SweepGoals& g) {
   }
   if (!any)
     s << "Every case converged at both resolutions, every error fell under refinement.\n";
-  s << "\n";
+  s << "\n![DPD errors against fibre angle and load](sweep_errors.png)\n\n";
   return s.str();
 }
 

@@ -27,6 +27,21 @@ double default_curvature_difference_stiffness(const SceneConfig& c) {
          c.geometry.l0;
 }
 
+bool fibres_between_matrix_nodes(const WallMesh& mesh) {
+  if (mesh.X0.cols() == 0)
+    return false;
+  const double z_min = mesh.X0.row(2).minCoeff(), z_max = mesh.X0.row(2).maxCoeff();
+  const double tol = 1e-9 * std::max(1.0, z_max - z_min);
+  for (const Binding& b : mesh.topology.bindings) {
+    const double z = mesh.X0(2, b.particle);
+    if (z - z_min <= tol || z_max - z <= tol)
+      continue; // end-plane particles of cut fibres: held by the end conditions
+    if (b.bary.maxCoeff() < 1.0 - 1e-9)
+      return true;
+  }
+  return false;
+}
+
 TermSelection select_terms(const SceneConfig& c) {
   TermSelection s;
   const bool tube = c.geometry.kind == GeometryConfig::Kind::tube;
@@ -104,7 +119,8 @@ Scene build_scene(const SceneConfig& config) {
 Scene build_scene(const SceneConfig& config, WallMesh wall_mesh) {
   if (config.fibres.kappa != 0.0 && config.fibres.layout != FibreConfig::Layout::none)
     throw std::invalid_argument("build_scene: the fibre lattice has no dispersion (kappa = 0 "
-                                "only, got " + std::to_string(config.fibres.kappa) + ")");
+                                "only, got " +
+                                std::to_string(config.fibres.kappa) + ")");
   Scene scene;
   scene.config = config;
   const bool tube = config.geometry.kind == GeometryConfig::Kind::tube;
@@ -137,9 +153,12 @@ Scene build_scene(const SceneConfig& config, WallMesh wall_mesh) {
     scene.terms.push_back(std::make_unique<AreaConstraint>(mesh, s.k_a));
   if (s.matrix_bending)
     scene.terms.push_back(std::make_unique<MatrixBending>(mesh, config.matrix.bending_stiffness));
-  if (s.matrix_curvature_difference)
-    scene.terms.push_back(std::make_unique<MatrixCurvatureDifference>(
-        mesh, s.curvature_difference_stiffness));
+  const bool stabilise =
+      s.matrix_curvature_difference &&
+      (config.matrix.curvature_difference_stiffness > 0.0 || fibres_between_matrix_nodes(mesh));
+  if (stabilise)
+    scene.terms.push_back(
+        std::make_unique<MatrixCurvatureDifference>(mesh, s.curvature_difference_stiffness));
   if (s.fibre_springs)
     scene.terms.push_back(std::make_unique<FibreSprings>(mesh, fibre_laws(mesh, config.fibres)));
   if (s.binding && !mesh.topology.bindings.empty())

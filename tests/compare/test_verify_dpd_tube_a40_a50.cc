@@ -12,6 +12,9 @@
 
 #include "verify_support.h"
 
+#include "mesowall/dpd/mesh/tube.h"
+#include "mesowall/dpd/scene_builder.h"
+
 #include <mesowall/dpd/scene_builder.h>
 
 using namespace mesowall;
@@ -53,11 +56,19 @@ TEST(VerifyDpdTubeA40A50, Alpha50WlcPowWithinTheGoalsOfItsCauchyBornMembrane) {
 }
 
 TEST(VerifyDpdTubeA40A50, StabiliserLeavesTheStableAlpha30TubeUnchanged) {
-  // the shipped case has the default stabiliser; the same tube without it is stable too
-  const Case stabilised = load_case("tube_a30_neo_hookean");
-  ASSERT_GT(dpd::select_terms(stabilised.to_scene_config()).curvature_difference_stiffness, 0.0);
-  Case plain = stabilised;
-  plain.matrix.curvature_difference_stiffness = 0.0;
+  // the alpha = 30 deg tube's fibre particles sit on matrix nodes: the default adds no
+  // stabiliser there; set explicitly at its default size, it must not move the answer
+  const Case plain = load_case("tube_a30_neo_hookean");
+  const auto config = plain.to_scene_config();
+  EXPECT_FALSE(dpd::fibres_between_matrix_nodes(dpd::make_tube(config.geometry, config.fibres)));
+  EXPECT_TRUE(dpd::fibres_between_matrix_nodes([] {
+    const auto c = load_case("tube_a40_neo_hookean").to_scene_config();
+    return dpd::make_tube(c.geometry, c.fibres);
+  }()));
+  Case stabilised = plain;
+  stabilised.matrix.curvature_difference_stiffness =
+      dpd::default_curvature_difference_stiffness(plain.to_scene_config());
+  ASSERT_GT(stabilised.matrix.curvature_difference_stiffness, 0.0);
   const ModelResult a = run_ok(plain, Model::dpd), b = run_ok(stabilised, Model::dpd);
   const double d_theta = max_relative(b.table, a.table, "lambda_theta");
   const double d_z = max_relative(b.table, a.table, "lambda_z");

@@ -18,11 +18,11 @@ struct TermSelection {
   bool edge_forces = false;      ///< sheet edge loads / tube axial force on the load path
   bool matrix_bending = false;   ///< matrix.bending_stiffness > 0
   bool matrix_curvature_difference = false; ///< resolved stiffness > 0
-  double k_a = 0.0;              ///< resolved (k_a < 0: mu0)
+  double k_a = 0.0;                         ///< resolved (k_a < 0: mu0)
   /// Resolved stiffness of the matrix curvature-difference stabiliser (mN mm): the config's
   /// value, or for a negative value default_curvature_difference_stiffness().
   double curvature_difference_stiffness = 0.0;
-  double k_mf = 0.0;             ///< resolved (k_mf < 0: 1e4 mu0 H)
+  double k_mf = 0.0; ///< resolved (k_mf < 0: 1e4 mu0 H)
 };
 
 /// Ratio c of the default stabiliser stiffness D = c mu0 H l0^2 (default_curvature_difference_
@@ -43,6 +43,14 @@ double default_curvature_difference_stiffness(const SceneConfig& config);
 
 /// Resolves the term selection and default coefficients of a config.
 TermSelection select_terms(const SceneConfig& config);
+
+/// True when some fibre particle away from a tube's end planes is bound inside a matrix triangle
+/// (largest barycentric weight below 1 - 1e-9) rather than on one of its vertices. Only then can
+/// the matrix nodes between fibre particles wrinkle, so only then does build_scene add the
+/// default stabiliser (a negative matrix.curvature_difference_stiffness): on a lattice whose
+/// fibre particles sit on matrix nodes (the table-1 tube at alpha = 30 deg) it would add cost
+/// (6x the Newton time there) and nothing else.
+bool fibres_between_matrix_nodes(const WallMesh& mesh);
 
 /// Fibre laws per family of a mesh, by family name: "diagonal*" -> config.diagonal,
 /// "circumferential" -> config.circumferential, "axial" -> config.axial (throws otherwise).
