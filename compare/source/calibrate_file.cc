@@ -3,6 +3,8 @@
 
 #include "mesowall/compare/calibrate.h"
 
+#include "mesowall/common/text.h"
+
 #include <cstdio>
 #include <fstream>
 #include <iomanip>
@@ -12,14 +14,6 @@
 namespace mesowall::compare {
 
 namespace {
-
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r");
-  if (b == std::string::npos)
-    return "";
-  const auto e = s.find_last_not_of(" \t\r");
-  return s.substr(b, e - b + 1);
-}
 
 /// Collapses runs of blanks to one space (deal.II compares entry names that way).
 std::string squeeze(const std::string& s) {

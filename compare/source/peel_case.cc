@@ -4,6 +4,8 @@
 
 #include "mesowall/compare/peel_case.h"
 
+#include "mesowall/common/text.h"
+
 #include "mesowall/compare/case_parser.h"
 #include "mesowall/compare/parameters/case_parameters.h"
 #include "mesowall/compare/parameters/parameter_file.h"
@@ -24,14 +26,6 @@ namespace mesowall::compare {
 namespace fs = std::filesystem;
 
 namespace {
-
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r\n");
-  if (b == std::string::npos)
-    return "";
-  const auto e = s.find_last_not_of(" \t\r\n");
-  return s.substr(b, e - b + 1);
-}
 
 std::string fmt(double x, int precision = 4) {
   std::ostringstream o;

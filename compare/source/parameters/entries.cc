@@ -3,6 +3,8 @@
 
 #include "mesowall/compare/parameters/entries.h"
 
+#include "mesowall/common/text.h"
+
 #include "mesowall/compare/case.h"
 
 #include <iomanip>
@@ -34,14 +36,6 @@ std::string full_precision(double x) {
   std::ostringstream o;
   o << std::setprecision(17) << x;
   return o.str();
-}
-
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r\n");
-  if (b == std::string::npos)
-    return "";
-  const auto e = s.find_last_not_of(" \t\r\n");
-  return s.substr(b, e - b + 1);
 }
 
 void Entries::section(const std::string& path, ModelSet readers) {

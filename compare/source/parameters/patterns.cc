@@ -3,6 +3,8 @@
 
 #include "mesowall/compare/parameters/patterns.h"
 
+#include "mesowall/common/text.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -15,14 +17,6 @@ namespace {
 
 using Dim = QuantityPattern::Dimension;
 namespace P = dealii::Patterns;
-
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r\n");
-  if (b == std::string::npos)
-    return "";
-  const auto e = s.find_last_not_of(" \t\r\n");
-  return s.substr(b, e - b + 1);
-}
 
 /// Units of each dimension: name -> factor to the conventions §1 unit.
 const std::vector<std::pair<std::string, double>>& units_of(Dim d) {

@@ -9,6 +9,7 @@
 /// struct (`parse_parameters`), and to write the values a model's result depends on (the result
 /// cache key). A new entry is one more line in that function; nothing else lists it.
 
+#include "mesowall/common/text.h"
 #include "mesowall/compare/parameters/patterns.h"
 
 #include <functional>
@@ -98,8 +99,6 @@ class Entries {
   ModelSet readers_ = every_model;
 };
 
-/// The text without leading and trailing blanks.
-std::string trim(const std::string& s);
 /// 17 significant digits: equal text, equal double.
 std::string full_precision(double x);
 
