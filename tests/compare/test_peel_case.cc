@@ -4,6 +4,7 @@
 #include "mesowall/compare/peel_case.h"
 #include "mesowall/compare/pipeline/peel_run.h"
 #include "mesowall/compare/report/peel_section.h"
+#include "mesowall/continuum/cohesive_law.h"
 
 #include <gtest/gtest.h>
 
@@ -36,7 +37,10 @@ const char* minimal = "set name = peel_x\nset label = x\n";
 } // namespace
 
 TEST(PeelCaseFiles, ShippedCasesCarryTable4AndTheFigureVariants) {
-  const auto cases = all_peel_cases(cases_dir());
+  std::vector<PeelCase> cases;
+  for (const auto& c : all_peel_cases(cases_dir()))
+    if (c.name.rfind("peel_tissue", 0) != 0) // the media cases: next test
+      cases.push_back(c);
   ASSERT_EQ(cases.size(), 4u);
   int in_fig7 = 0, in_fig8a = 0, in_fig8b = 0;
   for (const auto& c : cases) {
@@ -67,6 +71,51 @@ TEST(PeelCaseFiles, ShippedCasesCarryTable4AndTheFigureVariants) {
   EXPECT_DOUBLE_EQ(k.config.k_mm_sd, 0.001);
   const PeelCase l = parse_peel_case_file(cases_dir() + "/peel_a30_lcrit_sd100.prm");
   EXPECT_DOUBLE_EQ(l.config.l_crit_sd, 0.01);
+}
+
+TEST(PeelCaseFiles, TissueInterfacesAreDerivedFromDissectionEnergyAndRadialStrength) {
+  // Sommer et al. 2008 media: radial failure stress 140.1 +- 15.9 kPa; dissection energy
+  // 5.1 +- 0.6 (circumferential) and 7.6 +- 2.7 mJ/cm^2 (axial), pooled 6.56 +- 2.40; bond CVs
+  // from those spreads; bond area 0.0347 mm^2. The files must carry bonds_from_interface's values
+  // and the measured peel force band.
+  struct Expect {
+    const char* file;
+    double G, cv_k, cv_l, alpha, force, force_sd;
+  };
+  const double pooled = (5 * 51.0 + 7 * 76.0) / 12;
+  for (const Expect& e : {Expect{"peel_tissue_circ.prm", 51.0, 0.1121, 0.0178, 30.0, 22.9, 2.9},
+                          Expect{"peel_tissue_axial.prm", 76.0, 0.0, 0.2056, 60.0, 34.8, 15.5},
+                          Expect{"peel_tissue_iso_circ.prm", pooled, 0.0, 0.2136, 30.0, 22.9, 2.9},
+                          Expect{"peel_tissue_iso_axial.prm", pooled, 0.0, 0.2136, 60.0, 34.8,
+                                 15.5}}) {
+    const PeelCase c = parse_peel_case_file(cases_dir() + "/" + e.file);
+    const mesowall::continuum::BondPopulation b =
+        mesowall::continuum::bonds_from_interface(e.G, 140.1, e.cv_k, e.cv_l, 0.0347);
+    EXPECT_NEAR(c.config.k_mm_mean, b.k_mean, 1e-3 * b.k_mean) << e.file;
+    EXPECT_NEAR(c.config.l_crit_mean, b.l_crit_mean, 1e-3 * b.l_crit_mean) << e.file;
+    EXPECT_NEAR(c.config.k_mm_sd, b.k_sd, 1e-3 * b.k_mean) << e.file;
+    EXPECT_NEAR(c.config.l_crit_sd, b.l_crit_sd, 1e-3 * b.l_crit_mean) << e.file;
+    EXPECT_DOUBLE_EQ(c.config.fibres.alpha_deg, e.alpha) << e.file;
+    EXPECT_EQ(c.config.seeds.size(), 5u);
+    EXPECT_DOUBLE_EQ(c.experiment.force, e.force) << e.file;
+    EXPECT_DOUBLE_EQ(c.experiment.force_sd, e.force_sd) << e.file;
+    const mesowall::continuum::CohesiveLaw law(b);
+    EXPECT_NEAR(law.peak_traction(), 140.1, 1e-6);
+  }
+}
+
+TEST(PeelCaseFiles, FeMeshAndExperimentEntriesParseWithUnits) {
+  const PeelCase c = parse_peel_case_string(
+      std::string(minimal) + "subsection fe\n  set cell length = 250 um\n  set refinement = 2\n"
+                             "  set viscosity = 1.4 kPa\nend\n"
+                             "subsection experiment\n  set force = 22.9 N/m\nend\n");
+  EXPECT_DOUBLE_EQ(c.fe.cell_length, 0.25);
+  EXPECT_EQ(c.fe.refinement, 2);
+  EXPECT_DOUBLE_EQ(c.fe.viscosity, 1.4);
+  EXPECT_DOUBLE_EQ(c.experiment.force, 22.9);
+  const CaseError e =
+      error_of(std::string(minimal) + "subsection fe\n  set cell length = -1 mm\nend\n");
+  EXPECT_EQ(e.entry, "fe/cell length");
 }
 
 TEST(PeelCaseFiles, UnitsAreConverted) {

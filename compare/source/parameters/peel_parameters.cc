@@ -166,6 +166,27 @@ void ensemble(Entries& e, dpd::PeelConfig& p) {
             "VTU / positions snapshots of the first seed (0: none)");
 }
 
+void fe_mesh(Entries& e, PeelFeMesh& m) {
+  e.section("fe", models({Model::fe}));
+  e.quantity("cell length", m.cell_length, QuantityPattern(Dim::length, 0, inf, false), "0.125 mm",
+             "FE cell size along the strip at refinement 0");
+  e.integer("cells through layer", m.cells_through_layer, 1, 16, "1", "FE cells across H/2");
+  e.integer("refinement", m.refinement, 0, 6, "0", "FE: each level halves the cells in y and z");
+  e.quantity("grip step", m.grip_step, QuantityPattern(Dim::length, 0, inf, false), "0.02 mm",
+             "FE nominal grip increment (halved on failure)");
+  e.quantity("viscosity", m.viscosity, QuantityPattern(Dim::pressure, 0, inf), "0 kPa",
+             "FE interface regularisation T += eta d(opening)/d(grip travel), kPa (0: none)");
+}
+
+void experiment(Entries& e, PeelExperiment& x) {
+  e.section("experiment", no_model);
+  e.quantity("force", x.force, QuantityPattern(Dim::stiffness, 0, inf), "0 mN/mm",
+             "measured peel force per width, mean over specimens (0: none)");
+  e.quantity("force sd", x.force_sd, QuantityPattern(Dim::stiffness, 0, inf), "0 mN/mm",
+             "its standard deviation between specimens");
+  e.text("source", x.source, "", "citation of the measurement (figure legend)");
+}
+
 } // namespace
 
 void entries_of(Entries& e, PeelCase& c) {
@@ -176,6 +197,8 @@ void entries_of(Entries& e, PeelCase& c) {
   interface(e, c.config);
   drive(e, c.config);
   ensemble(e, c.config);
+  fe_mesh(e, c.fe);
+  experiment(e, c.experiment);
 }
 
 } // namespace mesowall::compare::parameters

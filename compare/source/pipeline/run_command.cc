@@ -33,10 +33,12 @@ int run_peel(const CommandOptions& o, std::ostream& out) {
   PeelCaseOptions po;
   po.out_dir = o.out;
   po.quick = o.quick;
+  po.models = o.models; // dpd and / or fe (peel_run.h)
   po.progress = [&](const std::string& s) { out << s << std::endl; };
   const PeelCaseRun run = run_peel_case(pc, po);
   out << "wrote " << run.output_dir << std::endl;
-  make_wall_pictures(run.output_dir); // peel_surface.png beside peel_strip.png
+  if (run.ran_dpd)
+    make_wall_pictures(run.output_dir); // peel_surface.png beside peel_strip.png
   return 0;
 }
 

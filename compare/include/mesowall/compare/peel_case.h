@@ -17,6 +17,25 @@
 
 namespace mesowall::compare {
 
+/// The FE cohesive-zone reference of a peel case (`--model fe`, continuum/fe/fe_peel.h): its
+/// mesh and grip increment (the strip, material and bonds come from the DPD entries).
+struct PeelFeMesh {
+  double cell_length = 0.125;  ///< cell size along the strip at refinement 0 (mm)
+  int cells_through_layer = 1; ///< cells across H/2 at refinement 0
+  int refinement = 0;          ///< halvings of the cells in y and z
+  double grip_step = 0.02;     ///< nominal grip increment (mm)
+  /// Viscous regularisation of the interface, T += η dδ/ds with s the grip displacement (kPa;
+  /// 0: none): carries the steps through the snap-back at initiation.
+  double viscosity = 0.0;
+};
+
+/// A measured peel force the case is compared with (its figure draws the band mean ± sd).
+struct PeelExperiment {
+  double force = 0.0;    ///< mean peel force per width (mN/mm); 0: no experiment
+  double force_sd = 0.0; ///< its standard deviation between specimens (mN/mm)
+  std::string source;    ///< citation for the legend
+};
+
 /// One peel case: the identification of the variant and the full dpd::PeelConfig.
 struct PeelCase {
   std::string name;        ///< output folder name
@@ -27,6 +46,8 @@ struct PeelCase {
   std::string label; ///< variant name in that group's legend
   std::string file;  ///< the file it was read from
   dpd::PeelConfig config;
+  PeelFeMesh fe;             ///< the FE reference's mesh (`--model fe`)
+  PeelExperiment experiment; ///< measured force band, if any
 
   /// Every entry at its declared default.
   PeelCase();
