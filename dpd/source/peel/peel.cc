@@ -64,34 +64,22 @@ SceneConfig layer_config(const PeelConfig& c, const GeometryConfig& g) {
 
 } // namespace
 
-PeelScene build_peel_scene(const PeelConfig& c, std::uint64_t seed) {
-  if (!(c.thickness > 0.0) || !(c.width > 0.0) || !(c.length > 0.0))
-    throw std::invalid_argument("build_peel_scene: width, length and thickness must be > 0");
-  GeometryConfig g;
-  g.kind = GeometryConfig::Kind::sheet;
-  g.width = c.width;
-  g.length = c.length;
-  g.thickness = 0.5 * c.thickness;
-  g.l0 = c.l0;
-  g.refinement = c.refinement;
-  const WallMesh one = make_sheet(g, c.fibres);
-  const int nm = one.n_matrix_particles();
-  const int nf = one.n_fibre_particles();
-  const int n1 = nm + nf;
-  const int n = 2 * n1;
-  for (int i = 0; i < nm; ++i)
-    if (one.kind[static_cast<std::size_t>(i)] != ParticleKind::matrix)
-      throw std::runtime_error("build_peel_scene: make_sheet did not put matrix particles first");
-  // combined order: layer 0 matrix, layer 1 matrix, layer 0 fibres, layer 1 fibres
-  auto map = [&](int layer, int i) {
-    return i < nm ? i + layer * nm : 2 * nm + layer * nf + (i - nm);
-  };
-  const int nt = static_cast<int>(one.topology.triangles.size());
-  const double spacing = 0.5 * c.thickness; // mid-surfaces H/2 apart
+namespace {
 
-  PeelScene ps;
-  ps.n_matrix_per_layer = nm;
-  ps.n_particles_per_layer = n1;
+/// Particle order of the two-layer mesh: layer 0 matrix, layer 1 matrix, layer 0 fibres, layer 1
+/// fibres; index of particle i of the one-layer mesh in layer `layer`.
+struct LayerMap {
+  int nm = 0, nf = 0;
+  int operator()(int layer, int i) const {
+    return i < nm ? i + layer * nm : 2 * nm + layer * nf + (i - nm);
+  }
+};
+
+/// The one-layer mesh twice, layer 1 `spacing` above layer 0 (in the reference), with every
+/// triangle, edge, fibre bond, binding and group of each layer (groups named layer<L>_<name>).
+WallMesh stack_two_layers(const WallMesh& one, const LayerMap& map, double spacing) {
+  const int n1 = map.nm + map.nf, n = 2 * n1;
+  const int nt = static_cast<int>(one.topology.triangles.size());
   WallMesh m;
   m.X0.setZero(3, n);
   m.kind.assign(static_cast<std::size_t>(n), ParticleKind::matrix);
@@ -100,15 +88,6 @@ PeelScene build_peel_scene(const PeelConfig& c, std::uint64_t seed) {
   m.triangle_h0.setZero(2 * nt);
   Topology& t = m.topology;
   t.fibre_families.resize(one.topology.fibre_families.size());
-  double ymin = std::numeric_limits<double>::infinity(), ymax = -ymin, xmin = ymin, xmax = -ymin;
-  for (int i = 0; i < nm; ++i) {
-    ymin = std::min(ymin, one.X0(1, i));
-    ymax = std::max(ymax, one.X0(1, i));
-    xmin = std::min(xmin, one.X0(0, i));
-    xmax = std::max(xmax, one.X0(0, i));
-  }
-  ps.width = xmax - xmin;
-  ps.length = ymax - ymin;
   for (int layer = 0; layer < 2; ++layer) {
     for (int i = 0; i < n1; ++i) {
       const int k = map(layer, i);
@@ -142,10 +121,11 @@ PeelScene build_peel_scene(const PeelConfig& c, std::uint64_t seed) {
         dst.push_back(map(layer, i));
     }
   }
-  ps.grip[0] = t.groups.at("layer0_y_min");
-  ps.grip[1] = t.groups.at("layer1_y_min");
+  return m;
+}
 
-  // reference interface area of each matrix particle of layer 0: a third of its triangles' areas
+/// Reference interface area of each matrix particle of one layer: a third of its triangles'.
+std::vector<double> interface_areas(const WallMesh& one, int nm) {
   std::vector<double> area(static_cast<std::size_t>(nm), 0.0);
   for (const Triangle& tri : one.topology.triangles) {
     const Eigen::Vector3d a = one.X0.col(tri[1]) - one.X0.col(tri[0]);
@@ -155,34 +135,47 @@ PeelScene build_peel_scene(const PeelConfig& c, std::uint64_t seed) {
       if (v < nm)
         area[static_cast<std::size_t>(v)] += A / 3.0;
   }
-  // pre-crack length snapped to the nearest matrix row (the fold line passes through vertices)
-  double a0 = c.precrack_length;
-  {
-    double best = std::numeric_limits<double>::infinity();
-    for (int i = 0; i < nm; ++i) {
+  return area;
+}
+
+/// The pre-crack length snapped to the nearest matrix row (the fold line passes through
+/// vertices); 0 stays 0.
+double snapped_precrack(const WallMesh& one, int nm, double ymin, double precrack_length) {
+  double best = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < nm; ++i) {
+    const double y = one.X0(1, i) - ymin;
+    if (std::abs(y - precrack_length) < std::abs(best - precrack_length))
+      best = y;
+  }
+  return precrack_length > 0.0 ? best : precrack_length;
+}
+
+/// The start configuration: the reference, with each flap folded by 90 degrees about the row
+/// y = a0 (layer 1 up, layer 0 down; isometric, since no triangle straddles the fold row).
+Positions folded_start(const WallMesh& one, const Positions& X0, const LayerMap& map, double ymin,
+                       double a0, double spacing) {
+  Positions x = X0;
+  for (int layer = 0; layer < 2; ++layer)
+    for (int i = 0; i < map.nm + map.nf; ++i) {
+      const int k = map(layer, i);
       const double y = one.X0(1, i) - ymin;
-      if (std::abs(y - c.precrack_length) < std::abs(best - c.precrack_length))
-        best = y;
-    }
-    if (c.precrack_length > 0.0)
-      a0 = best;
-  }
-  ps.precrack_length = a0;
-  Positions x_init = m.X0; // the reference stays flat; the start configuration is folded
-  if (c.fold_precrack && a0 > 0.0) {
-    // fold each flap by 90 degrees about the row y = a0: layer 1 up, layer 0 down (isometric,
-    // since no triangle straddles the fold row)
-    for (int layer = 0; layer < 2; ++layer)
-      for (int i = 0; i < n1; ++i) {
-        const int k = map(layer, i);
-        const double y = one.X0(1, i) - ymin;
-        if (y < a0) {
-          x_init(1, k) = ymin + a0;
-          x_init(2, k) = layer * spacing + (layer == 1 ? 1.0 : -1.0) * (a0 - y);
-        }
+      if (y < a0) {
+        x(1, k) = ymin + a0;
+        x(2, k) = layer * spacing + (layer == 1 ? 1.0 : -1.0) * (a0 - y);
       }
-  }
-  // bonds between matching matrix particles outside the pre-crack; draws indexed by particle
+    }
+  return x;
+}
+
+/// The inter-layer bonds between matching matrix particles outside the pre-crack (stiffness and
+/// critical length drawn per particle), with their areas and rows recorded in ps and the bond
+/// list in `bonds` (the topology's layer bonds).
+std::unique_ptr<LayerBonds> draw_layer_bonds(const PeelConfig& c, std::uint64_t seed,
+                                             const WallMesh& one, const LayerMap& map, double ymin,
+                                             double spacing, PeelScene& ps,
+                                             std::vector<Bond>& bonds) {
+  const int nm = map.nm;
+  const auto area = interface_areas(one, nm);
   const auto kdraw = draw_positive_normal(static_cast<std::size_t>(nm), c.k_mm_mean, c.k_mm_sd,
                                           c.truncation, c.clamp_fraction, seed, 1);
   const auto ldraw = draw_positive_normal(static_cast<std::size_t>(nm), c.l_crit_mean, c.l_crit_sd,
@@ -190,30 +183,68 @@ PeelScene build_peel_scene(const PeelConfig& c, std::uint64_t seed) {
   std::vector<double> rest, kk, lc;
   for (int i = 0; i < nm; ++i) {
     const double y = one.X0(1, i) - ymin;
-    if (y < a0 - 1e-9 * c.l0) {
+    if (y < ps.precrack_length - 1e-9 * c.l0) {
       ps.precrack_area += area[static_cast<std::size_t>(i)];
       continue;
     }
-    t.layer_bonds.push_back({map(0, i), map(1, i)});
+    bonds.push_back({map(0, i), map(1, i)});
     rest.push_back(spacing);
     kk.push_back(kdraw[static_cast<std::size_t>(i)]);
     lc.push_back(ldraw[static_cast<std::size_t>(i)]);
     ps.bond_area.push_back(area[static_cast<std::size_t>(i)]);
     ps.bond_y.push_back(y);
   }
+  return std::make_unique<LayerBonds>(bonds, rest, kk, lc);
+}
 
-  // The terms of both layers are those build_scene chooses for one layer's config (each term
-  // runs over both layers); the peel adds the layer bonds. The matrix is the case's model
-  // (conventions §3): the exact neo-Hookean network, or the paper's WLC+POW springs
-  // (eqs. 2.7-2.9) with the area constraint of eq. 2.10, whose coefficients follow the current
-  // thickness (eqs. 2.4-2.5).
+} // namespace
+
+PeelScene build_peel_scene(const PeelConfig& c, std::uint64_t seed) {
+  if (!(c.thickness > 0.0) || !(c.width > 0.0) || !(c.length > 0.0))
+    throw std::invalid_argument("build_peel_scene: width, length and thickness must be > 0");
   const bool wlc_pow = c.matrix.model == MatrixConfig::Model::wlc_pow;
   if (wlc_pow && (!(c.matrix.l_max_ratio > 1.0) || !(c.matrix.pow_exponent > 0.0)))
     throw std::invalid_argument("build_peel_scene: wlc_pow matrix needs l_max / l0 > 1 and a "
                                 "POW exponent m > 0 (got l_max ratio " +
                                 std::to_string(c.matrix.l_max_ratio) + ", m " +
                                 std::to_string(c.matrix.pow_exponent) + ")");
-  const std::vector<Bond> layer_bonds = t.layer_bonds;
+  GeometryConfig g;
+  g.kind = GeometryConfig::Kind::sheet;
+  g.width = c.width;
+  g.length = c.length;
+  g.thickness = 0.5 * c.thickness;
+  g.l0 = c.l0;
+  g.refinement = c.refinement;
+  const WallMesh one = make_sheet(g, c.fibres);
+  const LayerMap map{one.n_matrix_particles(), one.n_fibre_particles()};
+  for (int i = 0; i < map.nm; ++i)
+    if (one.kind[static_cast<std::size_t>(i)] != ParticleKind::matrix)
+      throw std::runtime_error("build_peel_scene: make_sheet did not put matrix particles first");
+  const double spacing = 0.5 * c.thickness; // mid-surfaces H/2 apart
+
+  PeelScene ps;
+  ps.n_matrix_per_layer = map.nm;
+  ps.n_particles_per_layer = map.nm + map.nf;
+  const auto matrix_x = one.X0.leftCols(map.nm);
+  const double ymin = matrix_x.row(1).minCoeff(), xmin = matrix_x.row(0).minCoeff();
+  ps.width = matrix_x.row(0).maxCoeff() - xmin;
+  ps.length = matrix_x.row(1).maxCoeff() - ymin;
+  WallMesh m = stack_two_layers(one, map, spacing);
+  ps.grip[0] = m.topology.groups.at("layer0_y_min");
+  ps.grip[1] = m.topology.groups.at("layer1_y_min");
+  ps.precrack_length = snapped_precrack(one, map.nm, ymin, c.precrack_length);
+  const double a0 = ps.precrack_length;
+  // the reference stays flat; the start configuration is folded
+  const Positions x_init = c.fold_precrack && a0 > 0.0
+                               ? folded_start(one, m.X0, map, ymin, a0, spacing)
+                               : Positions(m.X0);
+  auto bonds = draw_layer_bonds(c, seed, one, map, ymin, spacing, ps, m.topology.layer_bonds);
+
+  // The terms of both layers are those build_scene chooses for one layer's config (each term
+  // runs over both layers); the peel adds the layer bonds. The matrix is the case's model
+  // (conventions §3): the exact neo-Hookean network, or the paper's WLC+POW springs
+  // (eqs. 2.7-2.9) with the area constraint of eq. 2.10, whose coefficients follow the current
+  // thickness (eqs. 2.4-2.5).
   ps.scene = build_scene(layer_config(c, g), std::move(m));
   Particles& p = ps.scene.particles;
   if (!wlc_pow) {
@@ -224,7 +255,6 @@ PeelScene build_peel_scene(const PeelConfig& c, std::uint64_t seed) {
     ps.scene.triangle_thickness = ps.scene.mesh.triangle_h0;
   }
   p.x = x_init;
-  auto bonds = std::make_unique<LayerBonds>(layer_bonds, rest, kk, lc);
   ps.bonds = bonds.get();
   ps.scene.terms.push_back(std::move(bonds));
   ps.scene.force_unit = c.matrix.mu0 * c.thickness * c.l0;
@@ -267,7 +297,8 @@ namespace {
 /// the peel tension T is in uniaxial tension along Y, so this is its stretch lambda = 1 + eps.
 class ArmStretch {
  public:
-  ArmStretch(const PeelScene& ps, double margin) : margin_(margin) {
+  ArmStretch(const PeelScene& ps, double margin)
+      : margin_(margin) {
     const WallMesh& m = ps.scene.mesh;
     ymin_ = std::numeric_limits<double>::infinity();
     for (const Triangle& t : m.topology.triangles)
@@ -356,10 +387,9 @@ class PeelSeed {
 
  private:
   void set_masses() {
-    mass_ = c_.particle_mass > 0.0
-                ? c_.particle_mass
-                : c_.density * 0.5 * c_.thickness * ps_.width * ps_.length /
-                      ps_.n_particles_per_layer;
+    mass_ = c_.particle_mass > 0.0 ? c_.particle_mass
+                                   : c_.density * 0.5 * c_.thickness * ps_.width * ps_.length /
+                                         ps_.n_particles_per_layer;
     p_.mass.setConstant(mass_);
     run_.particle_mass = mass_;
   }
@@ -370,9 +400,8 @@ class PeelSeed {
     double kbound = 0.0;
     for (const auto& term : ps_.scene.terms)
       kbound += term->stiffness_bound(p_.x);
-    const double dt0 = c_.time_step > 0.0
-                           ? c_.time_step
-                           : c_.time_step_safety * 2.0 * std::sqrt(mass_ / kbound);
+    const double dt0 =
+        c_.time_step > 0.0 ? c_.time_step : c_.time_step_safety * 2.0 * std::sqrt(mass_ / kbound);
     pairs_ = std::make_unique<DpdPairForces>(all_pairs(ps_), 0.0, 0.0, seed_, c_.n_pair_threads);
     double gamma = c_.dissipation_gamma;
     if (gamma < 0.0) {
@@ -391,8 +420,7 @@ class PeelSeed {
     const double c_t = std::sqrt(0.5 * g_est / rho_a);
     run_.wave_speed_estimate = c_t;
     drag_ = c_.drag >= 0.0 ? c_.drag : c_.drag_factor * c_t / ps_.length;
-    grip_drag_ =
-        c_.grip_drag >= 0.0 ? c_.grip_drag : c_.grip_drag_factor * c_t / ps_.length;
+    grip_drag_ = c_.grip_drag >= 0.0 ? c_.grip_drag : c_.grip_drag_factor * c_t / ps_.length;
     run_.drag = drag_;
     v_ = c_.pull_velocity;
     if (!(v_ > 0.0) && c_.quasi_static_ratio > 0.0)
@@ -502,12 +530,11 @@ class PeelSeed {
     if (!snapshots_)
       return;
     const double travel = v_ * vv_->time();
-    const double next =
-        c_.n_snapshots == 1 ? 0.0 : snapshot_ * end_travel_ / (c_.n_snapshots - 1);
+    const double next = c_.n_snapshots == 1 ? 0.0 : snapshot_ * end_travel_ / (c_.n_snapshots - 1);
     if (snapshot_ < c_.n_snapshots && (travel >= next - 1e-12 || force)) {
       std::ostringstream name;
-      name << snap_dir_ << "/peel_seed" << seed_ << "_snapshot" << std::setw(3)
-           << std::setfill('0') << snapshot_ << ".csv";
+      name << snap_dir_ << "/peel_seed" << seed_ << "_snapshot" << std::setw(3) << std::setfill('0')
+           << snapshot_ << ".csv";
       write_positions(name.str(), p_);
       vtk_->write(ps_.scene, travel);
       run_.snapshot_files.push_back(name.str());
@@ -541,9 +568,8 @@ class PeelSeed {
         }
         maybe_snapshot(done && snapshot_ == c_.n_snapshots - 1);
         if (options_.verbose && vv_->n_steps() % 10000 == 0)
-          std::cerr << "peel seed " << seed_ << ": step " << vv_->n_steps() << ", travel "
-                    << travel << " mm, broken " << bonds_.n_broken() << "/" << bonds_.n_bonds()
-                    << "\n";
+          std::cerr << "peel seed " << seed_ << ": step " << vv_->n_steps() << ", travel " << travel
+                    << " mm, broken " << bonds_.n_broken() << "/" << bonds_.n_bonds() << "\n";
         if (done)
           break;
       }
