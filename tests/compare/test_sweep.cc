@@ -1,7 +1,8 @@
 /// @file test_sweep.cc
 /// @brief The verification sweep's draws: reproducible, inside the documented parameter space,
 /// and each load sized to the case's limit (checked with the membrane solved here, not by the
-/// sweep's own sizing code); the percentile used in its statistics.
+/// sweep's own sizing code); the percentile used in its statistics; the table holds the errors of
+/// the runs it wrote.
 
 #include "mesowall/compare/sweep.h"
 #include "mesowall/continuum/material/goh_material.h"
@@ -11,6 +12,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <map>
+#include <sstream>
+#include <string>
 
 using namespace mesowall;
 using namespace mesowall::compare;
@@ -120,4 +128,69 @@ TEST(Sweep, PercentileInterpolatesBetweenOrderStatistics) {
   EXPECT_DOUBLE_EQ(percentile({1, 2, 3, 4, 5}, 0.95), 4.8);
   EXPECT_DOUBLE_EQ(percentile({1, 2, NAN, 4, 5}, 1.0), 5.0);
   EXPECT_TRUE(std::isnan(percentile({}, 0.5)));
+}
+
+namespace {
+
+/// Columns of a CSV file by header name (numbers only; anything else is NaN).
+std::map<std::string, std::vector<double>> read_columns(const std::filesystem::path& file) {
+  std::ifstream f(file);
+  std::string line;
+  std::getline(f, line);
+  std::vector<std::string> names;
+  for (std::stringstream h(line); std::getline(h, line, ',');)
+    names.push_back(line);
+  std::map<std::string, std::vector<double>> cols;
+  while (std::getline(f, line)) {
+    std::stringstream r(line);
+    std::string v;
+    for (std::size_t k = 0; k < names.size() && std::getline(r, v, ','); ++k) {
+      char* end = nullptr;
+      const double x = std::strtod(v.c_str(), &end);
+      cols[names[k]].push_back(end != v.c_str() ? x : std::nan(""));
+    }
+  }
+  return cols;
+}
+
+} // namespace
+
+TEST(Sweep, TheTableHoldsTheErrorsOfTheRunsItWrote) {
+  SweepOptions o;
+  o.n_cases = 2;
+  o.refine = false;
+  o.fe = false;
+  o.out_dir = (std::filesystem::temp_directory_path() / "mesowall_test_sweep_table").string();
+  std::filesystem::remove_all(o.out_dir);
+  const SweepResult r = run_sweep(o);
+  const auto dir = std::filesystem::path(o.out_dir) / "sweep";
+  ASSERT_EQ(r.cases.size(), 2u);
+  const auto table = read_columns(dir / "sweep.csv");
+  ASSERT_EQ(table.at("err_1").size(), 2u);
+  for (std::size_t k = 0; k < r.cases.size(); ++k) {
+    const auto& c = r.cases[k];
+    ASSERT_EQ(c.status, "converged") << c.sample.name << ": " << c.cause;
+    // the errors again, from the CSVs the runs wrote (same load rows in both)
+    const auto dpd = read_columns(dir / "runs" / c.sample.name / "dpd.csv");
+    const auto ref = read_columns(dir / "runs" / c.sample.name / (c.reference + ".csv"));
+    const bool tube = c.sample.c.is_tube();
+    const std::string q[2] = {tube ? "lambda_theta" : "lambda_x", tube ? "lambda_z" : "lambda_y"};
+    for (int i = 0; i < 2; ++i) {
+      const auto& a = dpd.at(q[i]);
+      const auto& b = ref.at(q[i]);
+      ASSERT_EQ(a.size(), b.size()) << c.sample.name;
+      double e = 0.0;
+      for (std::size_t j = 0; j < a.size(); ++j)
+        e = std::max(e, std::abs(a[j] - b[j]) / std::abs(b[j]));
+      const double in_table = table.at(i == 0 ? "err_1" : "err_2")[k];
+      EXPECT_NEAR(in_table, e, 1e-6 * e + 1e-15) << c.sample.name << " " << q[i];
+    }
+  }
+  std::ifstream md(dir / "sweep.md");
+  const std::string section((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
+  EXPECT_NE(section.find("| converged to the last load | 2 (100.0 %) |"), std::string::npos)
+      << section;
+  EXPECT_TRUE(std::filesystem::exists(dir / "sweep_errors.png"))
+      << "plot_sweep.py: " << (dir / "plot_sweep.log");
+  EXPECT_TRUE(std::filesystem::exists(dir / "cases" / (r.cases[0].sample.name + ".prm")));
 }
