@@ -8,6 +8,8 @@
 /// Counter `particle_steps_per_s` = particles x iterations / CPU second (one core: every
 /// benchmark is single threaded). Run with `--benchmark_repetitions=5
 /// --benchmark_report_aggregates_only=true` on a shared machine and read the minimum/median.
+#include "bench_support.h"
+
 #include <mesowall/dpd/mesh/paper_meshes.h>
 #include <mesowall/dpd/run.h>
 #include <mesowall/dpd/scene.h>
@@ -23,7 +25,6 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
-#include <random>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -69,12 +70,7 @@ Scene loaded_scene(const std::string& mesh_name, MatrixConfig::Model model) {
     x.row(0) *= 1.05;
     x.row(1) *= 1.10;
   }
-  std::mt19937 rng(1);
-  const double amp = 0.01 * s.config.geometry.l0;
-  std::uniform_real_distribution<double> u(-amp, amp);
-  for (Eigen::Index i = 0; i < x.cols(); ++i)
-    for (int c = 0; c < 3; ++c)
-      x(c, i) += u(rng);
+  mesowall::bench::jitter(x, 0.01 * s.config.geometry.l0);
   if (auto* p = dynamic_cast<LuminalPressure*>(s.find_term("luminal_pressure")))
     p->set_pressure(20.0);
   if (auto* e = dynamic_cast<EdgeForces*>(s.find_term("edge_forces")))

@@ -14,18 +14,19 @@
 /// Output: `key value` lines on stdout (the script parses them).
 ///
 /// Usage: peer_sheet OUT_DIR STEPS
+#include "bench_support.h"
+
 #include <mesowall/dpd/mesh/paper_meshes.h>
 #include <mesowall/dpd/scene.h>
 #include <mesowall/dpd/terms/edge_forces.h>
 #include <mesowall/dpd/terms/wlc_pow_springs.h>
 
-#include <ctime>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <fstream>
 #include <iostream>
 #include <map>
-#include <random>
 #include <stdexcept>
 #include <string>
 #include <tuple>
@@ -70,12 +71,7 @@ void stretch(Scene& s) {
   Positions& x = s.particles.x;
   x.row(0) *= 1.05;
   x.row(1) *= 1.10;
-  std::mt19937 rng(1);
-  const double amp = 0.01 * s.config.geometry.l0;
-  std::uniform_real_distribution<double> u(-amp, amp);
-  for (Eigen::Index i = 0; i < x.cols(); ++i)
-    for (int c = 0; c < 3; ++c)
-      x(c, i) += u(rng);
+  mesowall::bench::jitter(x, 0.01 * s.config.geometry.l0);
   if (auto* e = dynamic_cast<EdgeForces*>(s.find_term("edge_forces")))
     for (std::size_t g = 0; g < 4; ++g)
       e->set_total_force(g,
