@@ -17,8 +17,10 @@ struct TermSelection {
   bool luminal_pressure = false; ///< tube with a non-zero pressure somewhere on the load path
   bool edge_forces = false;      ///< sheet edge loads / tube axial force on the load path
   bool matrix_bending = false;   ///< matrix.bending_stiffness > 0
-  bool matrix_curvature_difference = false; ///< resolved stiffness > 0
-  double k_a = 0.0;                         ///< resolved (k_a < 0: mu0)
+  /// Resolved stiffness > 0. For the default (negative) stiffness build_scene adds the term only
+  /// where the mesh has fibre particles between matrix nodes (fibres_between_matrix_nodes()).
+  bool matrix_curvature_difference = false;
+  double k_a = 0.0; ///< resolved (k_a < 0: mu0)
   /// Resolved stiffness of the matrix curvature-difference stabiliser (mN mm): the config's
   /// value, or for a negative value default_curvature_difference_stiffness().
   double curvature_difference_stiffness = 0.0;
