@@ -4,6 +4,7 @@
 #include "mesowall/compare/case.h"
 
 #include "mesowall/compare/parameters/case_parameters.h"
+#include "mesowall/dpd/mesh/sheet.h"
 
 #include <algorithm>
 #include <cmath>
@@ -110,6 +111,13 @@ dpd::SceneConfig Case::to_scene_config() const {
     s.load_path.push_back(step);
   }
   return s;
+}
+
+std::array<double, 2> Case::sheet_size() const {
+  if (is_tube())
+    throw std::logic_error("Case::sheet_size: case '" + name + "' is a tube");
+  const auto lattice = dpd::mesh::sheet_lattice(geometry);
+  return {lattice.width, lattice.length};
 }
 
 continuum::GohParameters Case::goh_parameters() const {

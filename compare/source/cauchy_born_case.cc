@@ -22,7 +22,8 @@ Table case_membrane_table(const Case& c, const continuum::MembraneLaw& law) {
   Table t;
   const auto loads = c.loads();
   if (!c.is_tube()) {
-    t = continuum::sweep_sheet(law, c.geometry.width, c.geometry.length, H, loads);
+    const auto size = c.sheet_size();
+    t = continuum::sweep_sheet(law, size[0], size[1], H, loads);
   } else if (c.loading.protocol == Protocol::pressure) {
     t = continuum::sweep_tube_pressure(
         law, c.geometry.radius, H, loads,

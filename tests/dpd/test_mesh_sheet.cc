@@ -156,6 +156,63 @@ TEST(MeshSheet, FibreLatticeIsWholeSymmetricAndAtAlphaFromY) {
   }
 }
 
+// EndRows::cut: the fibre lattice continued beyond the side edges and cut back to them. Checked
+// against the same lattice built wide and clipped to 0 <= x <= W here, bond by bond: each
+// family's total fibre length in the sheet is that of the clipped lattice, every fibre particle
+// is inside the sheet, and fibre particles lie on both side edges (in the x_min, x_max groups).
+TEST(MeshSheet, CutFibresEndOnTheSideEdges) {
+  GeometryConfig g;
+  g.kind = GeometryConfig::Kind::sheet;
+  g.width = g.length = 10.0;
+  g.thickness = 0.8;
+  g.l0 = 0.5;
+  for (const double alpha : {30.0, 42.9707, 77.2}) {
+    for (const auto layout : {FibreConfig::Layout::two_fibre, FibreConfig::Layout::four_fibre}) {
+      FibreConfig f = fibres(alpha, 0.0, layout);
+      f.end_rows = FibreConfig::EndRows::cut;
+      const WallMesh m = make_sheet(g, f);
+      const SheetLattice s = sheet_lattice(g);
+      const SheetFibres sf = sheet_fibres(g, f);
+      FibreLatticeParams p;
+      p.side = sf.side;
+      p.alpha = alpha * pi / 180.0;
+      p.n_rows = sf.n_rows;
+      p.u_centre = 0.5 * s.width;
+      p.half_width = s.width; // reaches far beyond both side edges
+      p.four_fibre = layout == FibreConfig::Layout::four_fibre;
+      const FibreLattice wide = make_fibre_lattice(p);
+      std::map<std::string, double> clipped, in_mesh;
+      for (const auto& fam : wide.families)
+        for (const auto& b : fam.bonds) {
+          Eigen::Vector2d a = wide.uv[b[0]], c = wide.uv[b[1]];
+          if (a.x() > c.x())
+            std::swap(a, c);
+          const double x0 = std::max(a.x(), 0.0), x1 = std::min(c.x(), s.width);
+          const double len = (c - a).norm();
+          if (c.x() - a.x() < 1e-12 * len) // vertical: in or out
+            clipped[fam.name] += (a.x() >= -1e-12 && a.x() <= s.width + 1e-12) ? len : 0.0;
+          else if (x1 > x0)
+            clipped[fam.name] += len * (x1 - x0) / (c.x() - a.x());
+        }
+      for (const auto& fam : m.topology.fibre_families)
+        for (const auto& b : fam.bonds)
+          in_mesh[fam.name] += (m.X0.col(b[1]) - m.X0.col(b[0])).norm();
+      ASSERT_EQ(in_mesh.size(), clipped.size()) << alpha;
+      for (const auto& [name, len] : clipped)
+        EXPECT_NEAR(in_mesh[name], len, 1e-9 * len) << name << " alpha " << alpha;
+      int on_edge[2] = {0, 0};
+      for (int q = m.n_matrix_particles(); q < m.X0.cols(); ++q) {
+        EXPECT_GE(m.X0(0, q), 0.0);
+        EXPECT_LE(m.X0(0, q), s.width);
+        on_edge[0] += m.X0(0, q) == 0.0;
+        on_edge[1] += m.X0(0, q) == s.width;
+      }
+      EXPECT_GT(on_edge[0], 10) << alpha;
+      EXPECT_EQ(on_edge[0], on_edge[1]) << alpha; // mirror-symmetric
+    }
+  }
+}
+
 TEST(MeshSheet, Alpha30FibresCoincideWithInteriorLatticeVertices) {
   const GeometryConfig g = table2_sheet_geometry();
   const WallMesh m = make_sheet(g, fibres(30, 0));

@@ -120,7 +120,8 @@ void entries_of(Entries& e, dpd::FibreConfig& f) {
                  "cut",
                  "tube: first and last fibre rows moved onto the end planes, kept at their lattice "
                  "positions inside the tube, or kept there with every fibre continued to the end "
-                 "plane (cut; docs/meshes.md)");
+                 "plane (cut); sheet: cut continues every fibre to the side edges, the others "
+                 "trim the lattice inside them (docs/meshes.md)");
 }
 
 void entries_of(Entries& e, dpd::SolverConfig& s) {

@@ -63,8 +63,9 @@ fe::FeTubeProblem tube_problem(const Case& c) {
 fe::FeSheetProblem sheet_problem(const Case& c) {
   fe::FeSheetProblem p;
   p.material = c.goh_parameters();
-  p.Lx = c.geometry.width;
-  p.Ly = c.geometry.length;
+  const auto size = c.sheet_size();
+  p.Lx = size[0];
+  p.Ly = size[1];
   p.H = c.geometry.thickness;
   p.forces_mN = c.loads();
   p.n_cells = c.continuum.fe_n_axial_cells * (1 << c.continuum.fe_refinement);

@@ -153,6 +153,11 @@ Json summary_json(const CaseRun& run) {
   j["description"] = c.description;
   j["load_column"] = c.load_column();
   j["geometry"] = c.is_tube() ? "tube" : "sheet";
+  if (!c.is_tube()) {
+    // the size every model solves: the requested one rounded to whole lattice cells
+    const auto size = c.sheet_size();
+    j["sheet_size_mm"] = {number(size[0]), number(size[1])};
+  }
   j["matrix_model"] =
       c.matrix.model == dpd::MatrixConfig::Model::wlc_pow ? "wlc_pow" : "neo_hookean";
   j["wall_seconds"] = number(run.wall_seconds);

@@ -8,6 +8,7 @@
 #include "mesowall/continuum/material/goh_parameters.h"
 #include "mesowall/dpd/scene_config.h"
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -97,6 +98,12 @@ struct Case {
   dpd::SceneConfig to_scene_config() const;
   /// Number of leading load steps of to_scene_config().load_path that are preload (not reported).
   int n_preload_steps() const;
+
+  /// The sheet's in-plane size (width along x, length along y, mm) as the DPD lattice builds it:
+  /// whole equilateral cells, so the requested width and length rounded to the lattice
+  /// (docs/meshes.md "Sheet"; a refinement study keeps the level-0 size). Every reference solves
+  /// this sheet, so that the models compare the same problem. Sheets only.
+  std::array<double, 2> sheet_size() const;
 
   /// GOH parameters of the continuum side (fibre directions in the tube's (e_r, e_θ, e_z) basis
   /// or the sheet's (x, y, z)); bulk_modulus = fe_bulk_ratio * mu0.

@@ -29,7 +29,7 @@ struct FlatMatrix {
 struct FlatWall {
   WallMesh mesh;                         ///< what make_sheet / make_tube return
   FlatMatrix matrix;                     ///< flat matrix
-  FibreLattice fibres;                   ///< exact flat lattice before trimming/snapping
+  FibreLattice fibres;                   ///< flat lattice before trimming/snapping (after any cut)
   std::vector<Eigen::Vector2d> fibre_uv; ///< flat position of each fibre particle (after snapping)
   std::vector<int> fibre_vertex;         ///< lattice vertex of each fibre particle
   int n_clamped = 0;                     ///< fibre particles found outside and clamped

@@ -1,0 +1,138 @@
+/// @file test_verify_dpd_sheet_untuned.cc
+/// @brief Two sheets drawn by the verification sweep (seed 1, docs/verification-sweep.md) that
+/// nobody tuned, run with every default: a four-fibre neo_hookean sheet at alpha = 42.97 deg whose
+/// fibre lattice does not reach the side edges, and a two-fibre sheet at alpha = 18.99 deg whose
+/// requested 10 x 10 mm is not a whole number of lattice rows (the lattice is 10 x 10.392 mm). The
+/// DPD stretches are within 1 % of the GOH membrane at the paper's resolution (20 particles
+/// across) and the error falls at 4x the particles. Before the fibres were cut at the side edges
+/// the four-fibre sheet was 73 % off in lambda_x (its edge force fell on a fibre-free strip of
+/// matrix); before the references solved the lattice's own size the two-fibre sheet was 2.7 % off
+/// at both resolutions. About 8 s CPU.
+
+#include "verify_support.h"
+
+#include "mesowall/dpd/scene.h"
+
+#include <string>
+
+using namespace mesowall;
+using namespace mesowall::compare;
+using namespace mesowall::compare::verify;
+
+namespace {
+
+const char* const four_fibre_sheet = R"(
+set name = sweep_0009
+set models = dpd, membrane
+subsection geometry
+  set kind = sheet
+  set length = 10 mm
+  set width = 10 mm
+  set thickness = 0.814538 mm
+end
+subsection material
+  set fibre layout = four_fibre
+  set mu0 = 6.05134 kPa
+  set alpha = 42.9707 deg
+  subsection diagonal fibres
+    set k1 = 298.508 kPa
+    set k2 = 0.117357
+  end
+  subsection circumferential fibres
+    set k1 = 787.11 kPa
+    set k2 = 32.6173
+  end
+  subsection axial fibres
+    set k1 = 0.909306 kPa
+    set k2 = 20.9726
+  end
+end
+subsection dpd
+  set matrix model = neo_hookean
+  set l0 = 0.5 mm
+end
+subsection loading
+  set protocol = edge_force
+  set max load = 3318.75 mN
+  set steps = 5
+end
+)";
+
+const char* const two_fibre_sheet = R"(
+set name = sweep_0018
+set models = dpd, membrane
+subsection geometry
+  set kind = sheet
+  set length = 10 mm
+  set width = 10 mm
+  set thickness = 0.121649 mm
+end
+subsection material
+  set fibre layout = two_fibre
+  set mu0 = 29.6065 kPa
+  set alpha = 18.9909 deg
+  subsection diagonal fibres
+    set k1 = 96.5579 kPa
+    set k2 = 7.38428
+  end
+end
+subsection dpd
+  set matrix model = neo_hookean
+  set l0 = 0.5 mm
+end
+subsection loading
+  set protocol = edge_force
+  set max load = 60.8022 mN
+  set steps = 5
+end
+)";
+
+struct SheetErrors {
+  double lambda_x = 0.0, lambda_y = 0.0;
+};
+
+SheetErrors errors_at(const char* text, int refinement) {
+  Case c = parse_case_string(text);
+  c.geometry.refinement = refinement;
+  const ModelResult dpd = run_ok(c, Model::dpd), ref = run_ok(c, Model::membrane);
+  EXPECT_EQ(dpd.table.rows.size(), ref.table.rows.size()) << c.name << ": a load step failed";
+  const SheetErrors e{max_relative(dpd.table, ref.table, "lambda_x"),
+                      max_relative(dpd.table, ref.table, "lambda_y")};
+  report(c.name + " refinement " + std::to_string(refinement), "membrane", dpd,
+         {{"lambda_x", e.lambda_x}, {"lambda_y", e.lambda_y}});
+  return e;
+}
+
+void check_converges(const char* text) {
+  const SheetErrors coarse = errors_at(text, 0), fine = errors_at(text, 1);
+  EXPECT_LE(coarse.lambda_x, 0.01);
+  EXPECT_LE(coarse.lambda_y, 0.01);
+  EXPECT_LT(fine.lambda_x, coarse.lambda_x);
+  EXPECT_LT(fine.lambda_y, coarse.lambda_y);
+}
+
+} // namespace
+
+TEST(VerifyDpdSheetUntuned, FourFibreSheetWithinOnePercentAndConverging) {
+  const Case c = parse_case_string(four_fibre_sheet);
+  // the fibres reach both side edges: fibre particles on x = 0 and x = W take edge-force shares
+  const dpd::Scene s = dpd::build_scene(c.to_scene_config());
+  const auto& x_max = s.mesh.topology.groups.at("x_max");
+  int fibre_ends = 0;
+  for (int p : x_max)
+    fibre_ends += s.mesh.kind[static_cast<std::size_t>(p)] == dpd::ParticleKind::fibre;
+  EXPECT_GT(fibre_ends, 0);
+  check_converges(four_fibre_sheet);
+}
+
+TEST(VerifyDpdSheetUntuned, TwoFibreSheetOffTheLatticeSizeWithinOnePercentAndConverging) {
+  const Case c = parse_case_string(two_fibre_sheet);
+  // the references solve the sheet the lattice builds: the extent of its matrix particles
+  const dpd::Scene s = dpd::build_scene(c.to_scene_config());
+  const auto matrix = s.mesh.X0.leftCols(s.mesh.n_matrix_particles());
+  const auto size = c.sheet_size();
+  EXPECT_NEAR(size[0], matrix.row(0).maxCoeff() - matrix.row(0).minCoeff(), 1e-12);
+  EXPECT_NEAR(size[1], matrix.row(1).maxCoeff() - matrix.row(1).minCoeff(), 1e-12);
+  EXPECT_GT(size[1], 1.03 * c.geometry.length); // the case this test exists for
+  check_converges(two_fibre_sheet);
+}
