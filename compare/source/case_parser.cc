@@ -96,9 +96,6 @@ void check_dpd_can_run(const Case& c, const ParameterFile& f) {
   if (std::find(c.models.begin(), c.models.end(), Model::dpd) == c.models.end())
     return;
   const bool fibres = c.fibres.layout != dpd::FibreConfig::Layout::none;
-  if (fibres && c.fibres.kappa != 0.0)
-    throw f.error("material/kappa", "the dpd model has no fibre dispersion (kappa = 0 only): set "
-                                    "kappa = 0 or drop dpd from the models");
   if (fibres && !(c.fibres.alpha_deg > 0.0 && c.fibres.alpha_deg < 90.0))
     throw f.error("material/alpha", "the dpd fibre lattice needs 0 < alpha < 90 deg (its "
                                     "diamonds degenerate at 0 and 90)");

@@ -6,7 +6,7 @@
 #include "mesowall/dpd/mesh/sheet.h"
 #include "mesowall/dpd/terms/area_constraint.h"
 #include "mesowall/dpd/terms/fibre_matrix_binding.h"
-#include "mesowall/dpd/terms/fibre_springs.h"
+#include "mesowall/dpd/scene_builder.h"
 #include "mesowall/dpd/terms/neo_hookean_matrix.h"
 #include "mesowall/dpd/terms/wlc_pow_springs.h"
 #include "mesowall/dpd/thickness.h"
@@ -82,16 +82,7 @@ Lattice build_lattice(const dpd::SceneConfig& cfg) {
   }
   if (cfg.fibres.layout != dpd::FibreConfig::Layout::none &&
       !L.mesh.topology.fibre_families.empty()) {
-    std::vector<dpd::FibreLaw> laws;
-    for (const auto& fam : L.mesh.topology.fibre_families) {
-      if (fam.name == "circumferential")
-        laws.push_back(cfg.fibres.circumferential);
-      else if (fam.name == "axial")
-        laws.push_back(cfg.fibres.axial);
-      else
-        laws.push_back(cfg.fibres.diagonal);
-    }
-    L.terms.push_back(std::make_unique<dpd::FibreSprings>(L.mesh, laws));
+    L.terms.push_back(dpd::make_fibre_springs(L.mesh, cfg.fibres));
     const double k_mf =
         cfg.fibres.k_mf < 0.0 ? 1e4 * m.mu0 * cfg.geometry.thickness : cfg.fibres.k_mf;
     L.terms.push_back(std::make_unique<dpd::FibreMatrixBinding>(L.mesh, k_mf));

@@ -5,6 +5,7 @@
 #include <mesowall/dpd/terms/area_constraint.h>
 #include <mesowall/dpd/terms/edge_forces.h>
 #include <mesowall/dpd/terms/fibre_matrix_binding.h>
+#include <mesowall/dpd/terms/dispersed_fibre_springs.h>
 #include <mesowall/dpd/terms/fibre_springs.h>
 #include <mesowall/dpd/terms/luminal_pressure.h>
 #include <mesowall/dpd/terms/matrix_bending.h>
@@ -83,6 +84,12 @@ std::vector<FibreLaw> fibre_laws(const WallMesh& mesh, const FibreConfig& config
   return laws;
 }
 
+std::unique_ptr<ForceTerm> make_fibre_springs(const WallMesh& mesh, const FibreConfig& config) {
+  if (config.kappa == 0.0)
+    return std::make_unique<FibreSprings>(mesh, fibre_laws(mesh, config));
+  return std::make_unique<DispersedFibreSprings>(mesh, fibre_laws(mesh, config), config.kappa);
+}
+
 int halve_end_row_circumferential_cells(WallMesh& mesh) {
   const auto& groups = mesh.topology.groups;
   int n = 0;
@@ -117,10 +124,6 @@ Scene build_scene(const SceneConfig& config) {
 }
 
 Scene build_scene(const SceneConfig& config, WallMesh wall_mesh) {
-  if (config.fibres.kappa != 0.0 && config.fibres.layout != FibreConfig::Layout::none)
-    throw std::invalid_argument("build_scene: the fibre lattice has no dispersion (kappa = 0 "
-                                "only, got " +
-                                std::to_string(config.fibres.kappa) + ")");
   Scene scene;
   scene.config = config;
   const bool tube = config.geometry.kind == GeometryConfig::Kind::tube;
@@ -155,12 +158,13 @@ Scene build_scene(const SceneConfig& config, WallMesh wall_mesh) {
     scene.terms.push_back(std::make_unique<MatrixBending>(mesh, config.matrix.bending_stiffness));
   const bool stabilise =
       s.matrix_curvature_difference &&
-      (config.matrix.curvature_difference_stiffness > 0.0 || fibres_between_matrix_nodes(mesh));
+      (config.matrix.curvature_difference_stiffness > 0.0 || fibres_between_matrix_nodes(mesh) ||
+       config.fibres.kappa > 0.0);
   if (stabilise)
     scene.terms.push_back(
         std::make_unique<MatrixCurvatureDifference>(mesh, s.curvature_difference_stiffness));
   if (s.fibre_springs)
-    scene.terms.push_back(std::make_unique<FibreSprings>(mesh, fibre_laws(mesh, config.fibres)));
+    scene.terms.push_back(make_fibre_springs(mesh, config.fibres));
   if (s.binding && !mesh.topology.bindings.empty())
     scene.terms.push_back(std::make_unique<FibreMatrixBinding>(mesh, s.k_mf));
   if (s.luminal_pressure) {

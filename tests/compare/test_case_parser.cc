@@ -4,6 +4,7 @@
 #include "mesowall/compare/case_parser.h"
 #include "mesowall/compare/pipeline/cache_key.h"
 #include "mesowall/dpd/scene_builder.h"
+#include "mesowall/dpd/terms/dispersed_fibre_springs.h"
 
 #include <gtest/gtest.h>
 
@@ -282,19 +283,21 @@ TEST(CaseFiles, CarotidCasesMatchTableThree) {
 
 // ---- what a model cannot run is refused before anything runs ----
 
-TEST(CaseRefusals, DpdRefusesFibreDispersionTheContinuumModelsAcceptIt) {
+TEST(CaseParser, FibreDispersionReachesEveryModel) {
   const std::string t =
       with(kMinimalTube, "  set alpha = 30 deg", "  set alpha = 30 deg\n  set kappa = 0.1");
-  const auto e = expect_error(t);
-  expect_message(e, 9, "material/kappa", "0.1");
-  EXPECT_NE(std::string(e.what()).find("dispersion"), std::string::npos) << e.what();
-  // without the dpd model the case runs, and the continuum side gets the dispersion
-  const Case c = parse_case_string(
-      with(t, "set name = small", "set name = small\nset models = membrane"), "small.prm");
+  const Case c = parse_case_string(t, "small.prm");
   for (const auto& f : c.goh_parameters().families)
     EXPECT_DOUBLE_EQ(f.kappa, 0.1);
-  // and the particle scene refuses it too (a model run with --model dpd)
-  EXPECT_THROW(dpd::build_scene(c.to_scene_config()), std::invalid_argument);
+  // the particle scene models it: its fibre term is the dispersed one
+  const dpd::Scene s = dpd::build_scene(c.to_scene_config());
+  const dpd::ForceTerm* fibres = s.find_term("fibre_springs");
+  ASSERT_NE(fibres, nullptr);
+  EXPECT_NE(dynamic_cast<const dpd::DispersedFibreSprings*>(fibres), nullptr);
+  const Case plain = parse_case_string(kMinimalTube, "plain.prm");
+  EXPECT_EQ(dynamic_cast<const dpd::DispersedFibreSprings*>(
+                dpd::build_scene(plain.to_scene_config()).find_term("fibre_springs")),
+            nullptr);
 }
 
 TEST(CaseRefusals, DpdRefusesAFibreAngleItsLatticeCannotBuild) {

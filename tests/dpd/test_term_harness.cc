@@ -4,6 +4,7 @@
 #include "term_test_support.h"
 
 #include <mesowall/dpd/terms/area_constraint.h>
+#include <mesowall/dpd/terms/dispersed_fibre_springs.h>
 #include <mesowall/dpd/terms/fibre_matrix_binding.h>
 #include <mesowall/dpd/terms/fibre_springs.h>
 #include <mesowall/dpd/terms/layer_bonds.h>
@@ -50,6 +51,10 @@ TEST(TermHarness, EveryConservativeTermPassesTheSameConsistencyChecks) {
   terms.push_back(std::make_unique<MatrixBending>(m, 0.3));
   terms.push_back(std::make_unique<MatrixCurvatureDifference>(m, 0.3));
   terms.push_back(std::make_unique<FibreSprings>(m, std::vector<FibreLaw>{FibreLaw{996.6, 5.0}}));
+  terms.push_back(std::make_unique<DispersedFibreSprings>(
+      m, std::vector<FibreLaw>{FibreLaw{996.6, 5.0}}, 0.1));
+  terms.push_back(std::make_unique<DispersedFibreSprings>(
+      m, std::vector<FibreLaw>{FibreLaw{996.6, 5.0}}, 1.0 / 3.0));
   terms.push_back(std::make_unique<FibreMatrixBinding>(m, 3e4));
   terms.push_back(some_layer_bonds(m));
   TermChecks c;

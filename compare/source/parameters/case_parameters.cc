@@ -104,7 +104,7 @@ void entries_of(Entries& e, dpd::FibreConfig& f) {
   e.quantity("alpha", f.alpha_deg, QuantityPattern(Dim::angle, 0, 90), "30 deg",
              "diagonal fibre angle from the tube axis (sheet: from the y axis)");
   e.quantity("kappa", f.kappa, QuantityPattern(Dim::none, 0, 1.0 / 3.0), "0",
-             "GOH dispersion (the continuum models; the DPD lattice has kappa = 0 only)");
+             "GOH dispersion of every fibre family (the DPD: DispersedFibreSprings)");
   family_entries(e, "material/diagonal fibres", f.diagonal, "996.6 kPa", "524.6", "±alpha");
   family_entries(e, "material/circumferential fibres", f.circumferential, "0 kPa", "0",
                  "the four-fibre circumferential (sheet: x) family");

@@ -1,5 +1,6 @@
 #include <mesowall/dpd/io/vtk.h>
 
+#include <mesowall/dpd/terms/dispersed_fibre_springs.h>
 #include <mesowall/dpd/terms/fibre_springs.h>
 #include <mesowall/dpd/terms/neo_hookean_matrix.h>
 #include <mesowall/dpd/terms/wlc_pow_springs.h>
@@ -124,13 +125,19 @@ void write_bonds_vtp(const std::string& path, const Scene& scene) {
     for (const auto& e : scene.mesh.topology.matrix_edges)
       lines.push_back({e[0], e[1], 0, nan});
   const FibreSprings* fibres = nullptr;
+  const DispersedFibreSprings* dispersed = nullptr;
   for (const auto& term : scene.terms)
-    if ((fibres = dynamic_cast<const FibreSprings*>(term.get())))
+    if ((fibres = dynamic_cast<const FibreSprings*>(term.get())) ||
+        (dispersed = dynamic_cast<const DispersedFibreSprings*>(term.get())))
       break;
   if (fibres) {
     for (std::size_t b = 0; b < fibres->n_bonds(); ++b)
       lines.push_back({fibres->bond(b)[0], fibres->bond(b)[1], 1 + fibres->family(b),
                        fibres->tension(x, b)});
+  } else if (dispersed) {
+    for (std::size_t b = 0; b < dispersed->n_bonds(); ++b)
+      lines.push_back({dispersed->bond(b)[0], dispersed->bond(b)[1], 1 + dispersed->family(b),
+                       dispersed->tension(x, b)});
   } else {
     int fam = 0;
     for (const auto& family : scene.mesh.topology.fibre_families) {

@@ -5,6 +5,8 @@
 
 #include <mesowall/dpd/scene.h>
 
+#include <memory>
+
 namespace mesowall::dpd {
 
 /// Which terms a config enables (the single decision used by build_scene).
@@ -40,7 +42,11 @@ constexpr double curvature_difference_ratio = 250.0;
 /// and costs about D (w / l0)^2 per translated-edge pair, so D must exceed a few N l0^2; c = 250
 /// leaves a margin of ~60 at lambda_3 = 2 (docs/dpd-engine.md). Zero without fibres (nothing to
 /// stabilise against) and on sheets (in-plane loads keep the flat state an exact equilibrium by
-/// symmetry, and the term's Hessian would multiply the sheet's Newton cost by ~6).
+/// symmetry, and the term's Hessian would multiply the sheet's Newton cost by ~6). build_scene
+/// adds it at this default where fibre particles sit between matrix nodes
+/// (fibres_between_matrix_nodes) or the fibres are dispersed (kappa > 0: a fibre with E > 0
+/// pulls even when it is shorter than at rest, and the table-1 tube at kappa = 0.1 shortens to
+/// lambda_z 0.62 at 2 kPa, compressing the matrix axially; without the term Newton stops there).
 double default_curvature_difference_stiffness(const SceneConfig& config);
 
 /// Resolves the term selection and default coefficients of a config.
@@ -57,6 +63,10 @@ bool fibres_between_matrix_nodes(const WallMesh& mesh);
 /// Fibre laws per family of a mesh, by family name: "diagonal*" -> config.diagonal,
 /// "circumferential" -> config.circumferential, "axial" -> config.axial (throws otherwise).
 std::vector<FibreLaw> fibre_laws(const WallMesh& mesh, const FibreConfig& config);
+
+/// The fibre term of a mesh: FibreSprings (pure HGO) for config.kappa = 0, else
+/// DispersedFibreSprings with the GOH dispersion config.kappa; laws from fibre_laws().
+std::unique_ptr<ForceTerm> make_fibre_springs(const WallMesh& mesh, const FibreConfig& config);
 
 /// Four-fibre tubes: halves d_f0 of the circumferential bonds that lie on an end ring (both
 /// particles in "z_min" or both in "z_max"). An end row of the fibre lattice represents half a row
