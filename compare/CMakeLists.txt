@@ -13,8 +13,13 @@ if(TARGET mesowall_fe)
 endif()
 mesowall_use_dealii(mesowall_compare)
 
-add_executable(mesowall ${CMAKE_CURRENT_SOURCE_DIR}/app/main.cc)
+add_executable(mesowall ${CMAKE_CURRENT_SOURCE_DIR}/app/main.cc
+                        ${CMAKE_CURRENT_SOURCE_DIR}/app/thread_rand.cc)
 target_link_libraries(mesowall PRIVATE mesowall_compare)
+# rand()/srand() of thread_rand.cc replace glibc's in the libraries the program loads (METIS,
+# Epetra): exported so that the dynamic linker binds their calls to them.
+target_link_options(mesowall PRIVATE "LINKER:--export-dynamic-symbol=rand"
+                    "LINKER:--export-dynamic-symbol=srand")
 mesowall_use_dealii(mesowall)
 # The program lives at build/mesowall.
 set_target_properties(mesowall PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
