@@ -41,3 +41,14 @@ if(TARGET mesowall)
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(compare-report-page-in-chromium PROPERTIES LABELS compare TIMEOUT 300)
 endif()
+
+# `mpirun -np 2 mesowall verify` against one rank: every output file the same once the times are
+# taken out (tests/tools/test_verify_ranks.py).
+if(TARGET mesowall AND MESOWALL_MPIRUN)
+  add_test(NAME compare-verify-across-ranks
+           COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/tools/test_verify_ranks.py
+                   $<TARGET_FILE:mesowall> ${MESOWALL_MPIRUN}
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(compare-verify-across-ranks PROPERTIES LABELS "compare;mpi" TIMEOUT 600
+                       PROCESSORS 2)
+endif()

@@ -10,6 +10,9 @@ import os
 import matplotlib
 
 matplotlib.use("Agg")
+# The SVG element ids from a fixed salt (not a fresh random one per run): the same figure gives
+# the same file.
+matplotlib.rcParams["svg.hashsalt"] = "mesowall"
 import matplotlib.pyplot as plt  # noqa: E402
 
 # Continuum models drawn as curves, in drawing order, with their labels and styles.
@@ -111,7 +114,7 @@ def shown_quantities(models):
 
 def save(fig, path_no_ext):
     fig.savefig(path_no_ext + ".png", dpi=130, bbox_inches="tight")
-    fig.savefig(path_no_ext + ".svg", bbox_inches="tight")
+    fig.savefig(path_no_ext + ".svg", bbox_inches="tight", metadata={"Date": None})
     plt.close(fig)
     return path_no_ext + ".png"
 

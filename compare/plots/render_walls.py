@@ -50,6 +50,9 @@ import numpy as np  # noqa: E402
 
 
 def relaunch_with_display(argv):
+    # Mesa's llvmpipe rasterizes on several threads and then the same scene differs in a few
+    # pixels from run to run; on one thread every picture is the same, byte for byte.
+    os.environ.setdefault("LP_NUM_THREADS", "1")
     if os.environ.get("DISPLAY") or os.environ.get("MESOWALL_NO_XVFB"):
         return
     xvfb = shutil.which("xvfb-run")

@@ -19,7 +19,8 @@ ModelResult cauchy_born(const Case& c);
 /// The quasi-static DPD run; `vtk_directory` (empty: none) receives its VTK series.
 ModelResult dpd(const Case& c, const std::string& vtk_directory);
 /// The deal.II FE ("unavailable" unless MPI is initialised); `vtk_directory` (empty: none; rank
-/// 0's is used on every rank) receives its VTU series, one piece per MPI rank.
-ModelResult fe(const Case& c, const std::string& vtk_directory);
+/// 0's is used on every rank) receives its VTU series, one piece per MPI rank; `alone`: the solve
+/// on this rank only (MPI_COMM_SELF), else across MPI_COMM_WORLD.
+ModelResult fe(const Case& c, const std::string& vtk_directory, bool alone = false);
 
 } // namespace mesowall::compare::adapters

@@ -34,7 +34,25 @@ std::string fmt_seconds(double s) {
   return o.str();
 }
 
-/// Every pair of runs with rows (a after b in the run order), compared on their common loads.
+
+} // namespace
+
+std::string progress_line(const Case& c, const ModelResult& r) {
+  std::ostringstream o;
+  o << std::left << std::setw(22) << c.name << " " << std::setw(12) << to_string(r.model) << " "
+    << std::setw(15) << r.status << " " << std::right << std::setw(9) << fmt_seconds(r.wall_seconds)
+    << " (cpu " << fmt_seconds(r.cpu_seconds) << ")";
+  if (r.n_particles)
+    o << "  " << r.n_particles << " particles";
+  if (r.n_dofs)
+    o << "  " << r.n_dofs << " DoFs";
+  if (!r.reused_from.empty())
+    o << "  (reused: same inputs as " << r.reused_from << ")";
+  if (!r.message.empty() && !r.ok())
+    o << "  (" << r.message.substr(0, 160) << ")";
+  return o.str();
+}
+
 std::vector<PairComparison> compare_pairs(const std::vector<ModelResult>& runs) {
   std::vector<PairComparison> pairs;
   for (std::size_t i = 0; i < runs.size(); ++i)
@@ -56,24 +74,6 @@ std::vector<PairComparison> compare_pairs(const std::vector<ModelResult>& runs) 
   return pairs;
 }
 
-} // namespace
-
-std::string progress_line(const Case& c, const ModelResult& r) {
-  std::ostringstream o;
-  o << std::left << std::setw(22) << c.name << " " << std::setw(12) << to_string(r.model) << " "
-    << std::setw(15) << r.status << " " << std::right << std::setw(9) << fmt_seconds(r.wall_seconds)
-    << " (cpu " << fmt_seconds(r.cpu_seconds) << ")";
-  if (r.n_particles)
-    o << "  " << r.n_particles << " particles";
-  if (r.n_dofs)
-    o << "  " << r.n_dofs << " DoFs";
-  if (!r.reused_from.empty())
-    o << "  (reused: same inputs as " << r.reused_from << ")";
-  if (!r.message.empty() && !r.ok())
-    o << "  (" << r.message.substr(0, 160) << ")";
-  return o.str();
-}
-
 void finish_case(CaseRun& run, const RunOptions& options, bool write,
                  std::chrono::steady_clock::time_point started) {
   run.pairs = compare_pairs(run.runs);
@@ -84,7 +84,7 @@ void finish_case(CaseRun& run, const RunOptions& options, bool write,
   // before summary.json is written, which reports it
   run.elapsed_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  if (options.write && write && writes_case_folders())
+  if (options.write && write && (options.rank_alone || writes_case_folders()))
     run.output_dir = write_case_outputs(run, options.out_dir);
   else if (options.write)
     drop_staged_outputs(options.out_dir, run.c.name);

@@ -84,15 +84,14 @@ void wall_force_as_load(Table& t) {
 
 /// Rank 0's `dir` on every rank (a staging folder is named after rank 0's process), created;
 /// every rank then writes its piece of each load step there.
-std::string shared_output_folder(std::string dir) {
-  int rank = 0, n = static_cast<int>(dir.size());
-  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-  MPI_Bcast(&n, 1, MPI_INT, 0, MPI_COMM_WORLD);
+std::string shared_output_folder(std::string dir, MPI_Comm comm) {
+  int n = static_cast<int>(dir.size());
+  MPI_Bcast(&n, 1, MPI_INT, 0, comm);
   dir.resize(static_cast<std::size_t>(n));
-  MPI_Bcast(dir.data(), n, MPI_CHAR, 0, MPI_COMM_WORLD);
+  MPI_Bcast(dir.data(), n, MPI_CHAR, 0, comm);
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
-  MPI_Barrier(MPI_COMM_WORLD);
+  MPI_Barrier(comm);
   if (!std::filesystem::is_directory(dir))
     throw std::runtime_error("cannot create " + dir + ": " + ec.message());
   return dir;
@@ -100,7 +99,7 @@ std::string shared_output_folder(std::string dir) {
 
 } // namespace
 
-ModelResult fe(const Case& c, const std::string& vtk_directory) {
+ModelResult fe(const Case& c, const std::string& vtk_directory, bool alone) {
   ModelResult r;
   r.model = Model::fe;
   int mpi = 0;
@@ -110,21 +109,23 @@ ModelResult fe(const Case& c, const std::string& vtk_directory) {
     r.message = "MPI is not initialised (the FE runs inside the mesowall program)";
     return r;
   }
-  const std::string output_dir = vtk_directory.empty() ? "" : shared_output_folder(vtk_directory);
+  const MPI_Comm comm = alone ? MPI_COMM_SELF : MPI_COMM_WORLD;
+  const std::string output_dir =
+      vtk_directory.empty() ? "" : shared_output_folder(vtk_directory, comm);
   fe::FeRun run;
   if (c.is_tube()) {
     fe::FeTubeProblem p = tube_problem(c);
     p.options.output_dir = output_dir;
-    run = fe::solve_tube(p, MPI_COMM_WORLD);
+    run = fe::solve_tube(p, comm);
     if (c.loading.protocol == Protocol::axial_force)
       wall_force_as_load(run.table);
   } else {
     fe::FeSheetProblem p = sheet_problem(c);
     p.options.output_dir = output_dir;
-    run = fe::solve_sheet(p, MPI_COMM_WORLD);
+    run = fe::solve_sheet(p, comm);
   }
   if (!output_dir.empty()) // every rank's last piece is in place before rank 0 moves the folder
-    MPI_Barrier(MPI_COMM_WORLD);
+    MPI_Barrier(comm);
   r.n_dofs = run.n_dofs;
   r.n_cells = run.n_cells;
   r.iterations = run.newton_iterations;

@@ -31,7 +31,7 @@ ModelResult run_adapter(const Case& c, Model m, const RunOptions& options) {
   case Model::dpd:
   case Model::fe: {
     const std::string vtk = options.write ? vtk_staging(options.out_dir, c.name, m).string() : "";
-    return m == Model::dpd ? adapters::dpd(c, vtk) : adapters::fe(c, vtk);
+    return m == Model::dpd ? adapters::dpd(c, vtk) : adapters::fe(c, vtk, options.rank_alone);
   }
   }
   throw std::logic_error("run_model: unknown model");

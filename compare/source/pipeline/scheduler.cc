@@ -5,6 +5,7 @@
 #include "mesowall/compare/pipeline/scheduler.h"
 
 #include "mesowall/compare/pipeline/outputs.h"
+#include "mesowall/compare/pipeline/ranks.h"
 
 #include <algorithm>
 #include <chrono>
@@ -27,6 +28,7 @@ struct Task {
   Model model = Model::membrane;
   int duplicate_of = -1;       ///< index of the task whose result is reused
   std::vector<int> reused_by;  ///< tasks that reuse this one's result
+  std::string origin;          ///< a case on another rank whose equal run this one stands for
 };
 
 /// Kinds in start order: the algebraic references first (milliseconds; they let cases complete
@@ -47,8 +49,8 @@ int kind_rank(Model m) {
   return 5;
 }
 
-/// Expected cost within a kind (longest-processing-time first): DPD by estimated particles x
-/// load steps, FE by refinement and degree.
+} // namespace
+
 double expected_cost(const Case& c, Model m) {
   if (m == Model::fe)
     return std::ldexp(1.0, 3 * c.continuum.fe_refinement) * c.continuum.fe_degree *
@@ -59,6 +61,8 @@ double expected_cost(const Case& c, Model m) {
   return std::pow(area / (l * l), 1.2) * (c.loading.n_steps + 1 + c.n_preload_steps()) /
          std::max(1e-12, std::pow(c.solver.force_tolerance, 0.05));
 }
+
+namespace {
 
 /// The models of a batch of cases run on a few threads.
 class Batch {
@@ -101,11 +105,13 @@ class Batch {
       runs_[k].runs.resize(models.size());
       remaining_[k] = static_cast<int>(models.size());
       for (std::size_t j = 0; j < models.size(); ++j) {
-        Task t{k, j, models[j], -1, {}};
+        Task t{k, j, models[j], -1, {}, {}};
         const std::string key = model_input_key(cases_[k], models[j]);
         if (!key.empty()) {
           auto [it, fresh] = first_with_key.emplace(key, static_cast<int>(tasks_.size()));
-          if (!fresh) {
+          if (fresh)
+            t.origin = outside_origin(key, cases_[k].name);
+          else {
             t.duplicate_of = it->second;
             tasks_[static_cast<std::size_t>(it->second)].reused_by.push_back(
                 static_cast<int>(tasks_.size()));
@@ -114,6 +120,12 @@ class Batch {
         tasks_.push_back(std::move(t));
       }
     }
+  }
+
+  /// The case on another rank that first ran the inputs `key` (empty: none, or this case).
+  std::string outside_origin(const std::string& key, const std::string& name) const {
+    const auto it = options_.first_case_with_key.find(key);
+    return it == options_.first_case_with_key.end() || it->second == name ? "" : it->second;
   }
 
   /// The tasks that run, by kind and then largest first; the FE ones in their own queue.
@@ -171,13 +183,14 @@ class Batch {
     {
       std::lock_guard<std::mutex> lock(mutex_);
       const Task& t = task(ti);
+      r.reused_from = t.origin;
       if (options_.progress)
         options_.progress(progress_line(cases_[t.case_index], r));
       for (int d : t.reused_by) {
         ModelResult copy = r; // equal inputs: the table is already in the output contract
-        copy.reused_from = cases_[t.case_index].name;
+        copy.reused_from = t.origin.empty() ? cases_[t.case_index].name : t.origin;
         if (options_.write && written(t.case_index) && written(task(d).case_index))
-          link_staged_outputs(options_.out_dir, t.model, copy.reused_from,
+          link_staged_outputs(options_.out_dir, t.model, cases_[t.case_index].name,
                               cases_[task(d).case_index].name);
         if (options_.progress)
           options_.progress(progress_line(cases_[task(d).case_index], copy));
@@ -232,6 +245,8 @@ class Batch {
 
 std::vector<CaseRun> run_cases(const std::vector<Case>& cases, const RunOptions& options,
                                const std::function<void(const CaseRun&)>& on_case) {
+  if (options.across_ranks && world_size() > 1)
+    return run_cases_across_ranks(cases, options, on_case);
   return Batch(cases, options, on_case).run();
 }
 

@@ -6,6 +6,7 @@
 #include "mesowall/compare/pipeline/commands.h"
 #include "mesowall/compare/pipeline/outputs.h"
 #include "mesowall/compare/pipeline/peel_run.h"
+#include "mesowall/compare/pipeline/ranks.h"
 #include "mesowall/compare/pipeline/scheduler.h"
 #include "mesowall/compare/pipeline/studies.h"
 #include "mesowall/compare/report/peel_section.h"
@@ -41,19 +42,30 @@ std::vector<Case> all_cases(const std::string& dir) {
   return cases;
 }
 
+/// A stream that drops what it is given (the summary lines of the ranks other than 0).
+struct NullStream : std::ostream {
+  NullStream() : std::ostream(nullptr) {}
+};
+
+/// Under mpirun every rank runs the steps: the batch and the peel cases are split across the
+/// ranks (ranks.h), and rank 0 alone writes the studies, the report and the summary lines; each
+/// rank prints the progress of its own runs.
 class Verify {
  public:
   Verify(const CommandOptions& o, std::ostream& out, std::ostream& err)
-      : o_(o), out_(out), err_(err), t0_(Clock::now()) {}
+      : o_(o), root_(world_rank() == 0), out_(root_ ? out : null_), err_(root_ ? err : null_),
+        progress_(out), t0_(Clock::now()) {}
 
   int run() {
     read_cases();
     plan_studies();
     run_batch();
     count_failed_models();
-    write_studies();
+    if (root_)
+      write_studies();
     run_peel_cases();
-    write_report();
+    if (root_)
+      write_report();
     out_ << "verify: " << cases_.size() << " cases, " << n_failed_ << " failed model runs, "
          << elapsed(t0_) << std::endl;
     return n_failed_ ? 1 : 0;
@@ -69,7 +81,7 @@ class Verify {
 
   /// "[   12.3 s] line" on the output.
   void progress(const std::string& line) {
-    out_ << "[" << std::setw(8) << elapsed(t0_) << "] " << line << std::endl;
+    progress_ << "[" << std::setw(8) << elapsed(t0_) << "] " << line << std::endl;
   }
 
   /// Every case file (peel cases included) and the README to update are checked before
@@ -106,6 +118,7 @@ class Verify {
     ro.models = o_.models;
     ro.quick = o_.quick;
     ro.n_threads = o_.threads;
+    ro.across_ranks = true;
     ro.n_written = static_cast<long>(cases_.size()); // study variants are returned only
     ro.progress = [this](const std::string& s) { progress(s); };
     std::size_t n_done = 0;
@@ -124,7 +137,7 @@ class Verify {
     }
     seconds_models_ = std::chrono::duration<double>(Clock::now() - t0_).count();
     out_ << "verify: models of " << batch_.size() << " runs done in " << elapsed(t0_) << " ("
-         << ro.n_threads << " threads)" << std::endl;
+         << ranks_and_threads() << ")" << std::endl;
   }
 
   void count_failed_models() {
@@ -157,19 +170,44 @@ class Verify {
     }
   }
 
-  /// The peel cases (not with --model: they are no model of a case).
+  /// "2 threads" or "2 threads on each of 2 MPI ranks".
+  std::string ranks_and_threads() const {
+    const int n = world_size();
+    return std::to_string(o_.threads) + " threads" +
+           (n > 1 ? " on each of " + std::to_string(n) + " MPI ranks" : "");
+  }
+
+  /// The peel cases (not with --model: they are no model of a case); under mpirun split across
+  /// the ranks, one case per item.
   void run_peel_cases() {
     if (peel_cases_.empty() || !o_.models.empty())
       return;
     const auto tp = Clock::now();
+    const std::vector<int> rank_of =
+        assign_to_ranks(std::vector<double>(peel_cases_.size(), 1.0), world_size());
+    std::vector<PeelCase> mine;
+    for (std::size_t k = 0; k < peel_cases_.size(); ++k)
+      if (rank_of[k] == world_rank())
+        mine.push_back(peel_cases_[k]);
+    const std::string tag = world_size() > 1 ? "rank " + std::to_string(world_rank()) + "/" +
+                                                   std::to_string(world_size()) + ": "
+                                             : "";
+    long n_failed = 0;
     try {
-      n_failed_ += compare::run_peel_cases(peel_cases_, o_.out, o_.quick,
-                                           [this](const std::string& s) { progress(s); });
-      peel_section_ = peel_report_section(o_.out, peel_cases_);
+      n_failed = compare::run_peel_cases(mine, o_.out, o_.quick,
+                                         [this, tag](const std::string& s) { progress(tag + s); });
     } catch (const std::exception& e) {
-      err_ << "mesowall verify: peel cases: " << e.what() << std::endl;
-      ++n_failed_;
+      progress(tag + "peel cases: " + e.what());
+      ++n_failed;
     }
+    n_failed_ += static_cast<int>(sum_over_ranks(n_failed)); // every rank's folders are written
+    if (root_)
+      try {
+        peel_section_ = peel_report_section(o_.out, peel_cases_);
+      } catch (const std::exception& e) {
+        err_ << "mesowall verify: peel cases: " << e.what() << std::endl;
+        ++n_failed_;
+      }
     out_ << "verify: " << peel_cases_.size() << " peel cases in " << elapsed(tp) << std::endl;
   }
 
@@ -186,8 +224,8 @@ class Verify {
 
   std::string command_note() const {
     std::ostringstream note;
-    note << "Command: `mesowall verify" << (o_.quick ? " --quick" : "") << "` with " << o_.threads
-         << " threads; models of " << cases_.size() << " cases"
+    note << "Command: `mesowall verify" << (o_.quick ? " --quick" : "") << "` with "
+         << ranks_and_threads() << "; models of " << cases_.size() << " cases"
          << (plans_.empty()
                  ? ""
                  : " and " + std::to_string(batch_.size() - cases_.size()) + " study variants")
@@ -227,8 +265,11 @@ class Verify {
   }
 
   const CommandOptions& o_;
+  const bool root_;
+  NullStream null_;
   std::ostream& out_;
   std::ostream& err_;
+  std::ostream& progress_;
   const Clock::time_point t0_;
   std::string dir_;
   std::vector<Case> cases_;

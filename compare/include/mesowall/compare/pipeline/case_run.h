@@ -35,6 +35,9 @@ struct CaseRun {
 /// reference first, so that pairs are "model against reference" where possible.
 std::vector<Model> ordered_models(const Case& c, const RunOptions& options);
 
+/// Every pair of runs with rows (a after b in the run order), compared on their common loads.
+std::vector<PairComparison> compare_pairs(const std::vector<ModelResult>& runs);
+
 /// The progress line of one model run ("case model status wall (cpu) size (reuse) (message)").
 std::string progress_line(const Case& c, const ModelResult& r);
 

@@ -8,6 +8,7 @@
 #include "mesowall/compare/case.h"
 
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -52,6 +53,18 @@ struct RunOptions {
   /// run_cases(): only the first n_written cases are written (the rest, e.g. the variants of a
   /// convergence study, are returned only). Negative: all.
   long n_written = -1;
+  /// run_cases() under mpirun with more than one rank: the cases split across the ranks
+  /// (ranks.h), each rank running and writing its own, every case's run returned on every
+  /// rank. false: every rank runs every case (the FE of each across all ranks).
+  bool across_ranks = false;
+  /// This process runs its models alone: the FE on MPI_COMM_SELF, and it writes its case
+  /// folders itself (set for each rank by the split across ranks). false: the FE on
+  /// MPI_COMM_WORLD, only rank 0 writes.
+  bool rank_alone = false;
+  /// run_cases(): models whose inputs equal those of a case run on another rank (model input
+  /// key -> that case's name). Such a model runs here too (it is a cheap reference), and is
+  /// reported as reused from that case, as in a run on one rank.
+  std::map<std::string, std::string> first_case_with_key;
 };
 
 /// Runs one model of a case (never throws for a model failure: status "failed"). With

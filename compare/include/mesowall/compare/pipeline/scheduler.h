@@ -19,8 +19,13 @@ namespace mesowall::compare {
 /// reference; a study variant equal to the case itself) is run once and its result reused
 /// (ModelResult::reused_from). Each case is compared and written (finish_case()) as soon as its
 /// last model finishes; `on_case` (if set) is then called with it, serialised with the progress
-/// lines. Returns the runs in the order of `cases`.
+/// lines. Returns the runs in the order of `cases`. With options.across_ranks under mpirun with
+/// more than one rank: run_cases_across_ranks() (ranks.h).
 std::vector<CaseRun> run_cases(const std::vector<Case>& cases, const RunOptions& options,
                                const std::function<void(const CaseRun&)>& on_case = nullptr);
+
+/// Expected cost of a model run within its kind (the order of the tasks, the split across
+/// ranks): DPD by estimated particles x load steps, FE by refinement and degree.
+double expected_cost(const Case& c, Model m);
 
 } // namespace mesowall::compare
