@@ -23,3 +23,7 @@ endif()
 # The mesowall side of the LAMMPS peer benchmark (bench/peer_lammps.sh).
 add_executable(peer_sheet peer_sheet.cc)
 target_link_libraries(peer_sheet PRIVATE mesowall_dpd)
+
+# Resident memory of a DPD scene against its size (bench/scene_memory.cc, docs/scaling.md).
+add_executable(scene_memory scene_memory.cc)
+target_link_libraries(scene_memory PRIVATE mesowall_dpd)

@@ -6,6 +6,7 @@
 
 #include "mesowall/compare/case_parser.h"
 #include "mesowall/compare/pipeline/case_run.h"
+#include "mesowall/compare/pipeline/ranks.h"
 #include "mesowall/compare/pipeline/scheduler.h"
 #include "mesowall/compare/report/report.h"
 #include "mesowall/continuum/material/goh_material.h"
@@ -402,7 +403,8 @@ std::vector<Case> sweep_case_list(const std::vector<SweepSample>& samples, const
                                   const fs::path& dir) {
   std::vector<Case> cases;
   for (const auto& s : samples) {
-    std::ofstream(dir / "cases" / (s.name + ".prm")) << s.prm_text;
+    if (world_rank() == 0) // under mpirun every rank draws the same cases; rank 0 writes them
+      std::ofstream(dir / "cases" / (s.name + ".prm")) << s.prm_text;
     Case c = s.c;
     if (!o.fe)
       c.models.erase(std::remove(c.models.begin(), c.models.end(), Model::fe), c.models.end());
@@ -556,6 +558,7 @@ SweepResult run_sweep(const SweepOptions& o) {
   ro.out_dir = (dir / "runs").string();
   ro.n_threads = o.n_threads;
   ro.progress = o.progress;
+  ro.across_ranks = true; // under mpirun: the cases split across the ranks (ranks.h)
   const auto runs = run_cases(sweep_case_list(samples, o, dir), ro);
   for (std::size_t k = 0; k < samples.size(); ++k)
     result.cases.push_back(
@@ -563,6 +566,8 @@ SweepResult run_sweep(const SweepOptions& o) {
   summarise_sweep(result);
   result.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (world_rank() != 0) // every rank has every run; rank 0 writes the tables
+    return result;
   write_sweep_table(result, dir / "sweep.csv");
   write_sweep_loads(result, dir / "sweep_loads.csv");
   std::ofstream(dir / "sweep.md") << sweep_report(result);

@@ -3,6 +3,8 @@
 
 #include "mesowall/compare/sweep.h"
 
+#include "mesowall/compare/pipeline/ranks.h"
+
 #include <iostream>
 #include <stdexcept>
 #include <string>
@@ -54,7 +56,8 @@ int sweep_command(const std::vector<std::string>& a, std::ostream& out, std::ost
   }
   o.progress = [&](const std::string& line) { out << line << std::endl; };
   const SweepResult r = run_sweep(o);
-  out << sweep_report(r);
+  if (world_rank() == 0)
+    out << sweep_report(r);
   return r.n_failed == 0 ? 0 : 1;
 }
 
