@@ -44,6 +44,18 @@ TEST(VerifyDpdTubeLong, Alpha50WlcPow) {
   check_tube("tube_a50_wlc_pow");
 }
 
+// The table-1 tube with fibre dispersion kappa = 0.1 (DispersedFibreSprings) against the GOH
+// membrane with the same kappa: the paper-resolution goals and an error that falls at 4x.
+TEST(VerifyDpdTubeLong, Alpha30NeoHookeanDispersedConverges) {
+  Case c = load_case("tube_a30_neo_hookean");
+  c.fibres.kappa = 0.1;
+  const auto [e0, e1] = tube_convergence(c, Model::membrane);
+  EXPECT_LE(e0.lambda_theta, 0.01);
+  EXPECT_LE(e0.lambda_z, 0.03);
+  EXPECT_LT(e1.lambda_theta, 0.5 * e0.lambda_theta);
+  EXPECT_LT(e1.lambda_z, 0.5 * e0.lambda_z);
+}
+
 // Four-fibre tube (table 3, neo_hookean matrix) against the GOH membrane: pressure-diameter at
 // the three axial stretches and force-length at the four pressures.
 TEST(VerifyDpdCarotidLong, AgainstGohMembrane) {
