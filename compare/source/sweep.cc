@@ -74,6 +74,7 @@ struct Draw {
   std::string axial_condition = "open";
   double lambda_z = 1.0; ///< fixed_stretch
   double target = 1.5;
+  double kappa = 0.0; ///< GOH dispersion of every family
 };
 
 std::string case_text(const Draw& d, const std::string& name, const std::string& protocol,
@@ -98,6 +99,8 @@ std::string case_text(const Draw& d, const std::string& name, const std::string&
   p << "  set fibre layout = " << (d.four_fibre ? "four_fibre" : "two_fibre") << "\n";
   p << "  set mu0 = " << num(d.mu0) << " kPa\n";
   p << "  set alpha = " << num(d.alpha) << " deg\n";
+  if (d.kappa > 0.0)
+    p << "  set kappa = " << num(d.kappa) << "\n";
   auto family = [&](const char* sub, const dpd::FibreLaw& f) {
     p << "  subsection " << sub << "\n    set k1 = " << num(f.k1)
       << " kPa\n    set k2 = " << num(f.k2) << "\n  end\n";
@@ -128,14 +131,17 @@ std::string case_text(const Draw& d, const std::string& name, const std::string&
 }
 
 /// Largest fibre exponent k2 E^2 over the families at in-plane stretches (l1 = circumferential
-/// / x, l2 = axial / y).
+/// / x, l2 = axial / y; incompressible), E = kappa (I1 - 3) + (1 - 3 kappa)(I4 - 1).
 double fibre_exponent(const Draw& d, double l1, double l2) {
   const double a = d.alpha * pi / 180.0;
-  auto s = [](const dpd::FibreLaw& f, double E) { return E > 0.0 ? f.k2 * E * E : 0.0; };
-  double m =
-      s(d.diag, l1 * l1 * std::sin(a) * std::sin(a) + l2 * l2 * std::cos(a) * std::cos(a) - 1.0);
+  const double i1 = l1 * l1 + l2 * l2 + 1.0 / (l1 * l1 * l2 * l2);
+  auto s = [&](const dpd::FibreLaw& f, double i4) {
+    const double E = d.kappa * (i1 - 3.0) + (1.0 - 3.0 * d.kappa) * (i4 - 1.0);
+    return E > 0.0 ? f.k2 * E * E : 0.0;
+  };
+  double m = s(d.diag, l1 * l1 * std::sin(a) * std::sin(a) + l2 * l2 * std::cos(a) * std::cos(a));
   if (d.four_fibre)
-    m = std::max({m, s(d.circ, l1 * l1 - 1.0), s(d.axial, l2 * l2 - 1.0)});
+    m = std::max({m, s(d.circ, l1 * l1), s(d.axial, l2 * l2)});
   return m;
 }
 
@@ -192,6 +198,8 @@ SweepSample draw_one(Stream& rng, int index) {
     d.l0 = d.W / 20.0;
     d.axial_condition = "edge_force";
   }
+  // last draw of the case's stream, so that the draws above are those of the space without it
+  d.kappa = rng.chance(0.25) ? rng.uniform(0.02, 0.25) : 0.0;
 
   SweepSample s;
   s.index = index;
@@ -496,7 +504,7 @@ SweepCaseResult judge_case(const SweepSample& sample, const CaseRun& run, const 
 /// sweep.csv: one row per case (the draw, the outcome, the errors, the cost, the cause).
 void write_sweep_table(const SweepResult& result, const fs::path& file) {
   std::ofstream f(file);
-  f << "case,kind,matrix,layout,axial,alpha_deg,R_mm,H_mm,R_over_H,mu0_kPa,k1_kPa,k2,"
+  f << "case,kind,matrix,layout,axial,alpha_deg,R_mm,H_mm,R_over_H,mu0_kPa,k1_kPa,k2,kappa,"
        "max_load,load_unit,target_stretch,reference,status,err_1,err_2,status_4x,err_1_4x,"
        "err_2_4x,error_falls,fe_status,fe_err_od,fe_err_lz,n_particles,n_particles_4x,"
        "newton_iterations,newton_iterations_4x,cpu_dpd_s,cpu_dpd_4x_s,cpu_fe_s,cause\n";
@@ -510,7 +518,8 @@ void write_sweep_table(const SweepResult& result, const fs::path& file) {
       << ',' << c.sample.axial << ',' << cs.fibres.alpha_deg << ',' << cs.geometry.radius << ','
       << cs.geometry.thickness << ','
       << (tube ? cs.geometry.radius / cs.geometry.thickness : nan_value) << ',' << cs.matrix.mu0
-      << ',' << cs.fibres.diagonal.k1 << ',' << cs.fibres.diagonal.k2 << ','
+      << ',' << cs.fibres.diagonal.k1 << ',' << cs.fibres.diagonal.k2 << ',' << cs.fibres.kappa
+      << ','
       << cs.load_in_output_unit(cs.loads().back()) << ',' << cs.load_column() << ','
       << c.sample.target << ',' << c.reference << ',' << c.status << ',' << c.err[0] << ','
       << c.err[1] << ',' << c.status_fine << ',' << c.err_fine[0] << ',' << c.err_fine[1] << ','

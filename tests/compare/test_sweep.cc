@@ -49,7 +49,7 @@ TEST(Sweep, EqualSeedsDrawEqualCasesAndCaseKDoesNotDependOnN) {
 
 TEST(Sweep, DrawsStayInsideTheDocumentedParameterSpace) {
   const auto s = draw(80, 1);
-  int tubes = 0, sheets = 0, wlc = 0, four = 0, open = 0, fixed = 0, force = 0;
+  int tubes = 0, sheets = 0, wlc = 0, four = 0, open = 0, fixed = 0, force = 0, dispersed = 0;
   for (const auto& x : s) {
     const Case& c = x.c;
     EXPECT_GE(c.fibres.alpha_deg, 5.0);
@@ -62,6 +62,8 @@ TEST(Sweep, DrawsStayInsideTheDocumentedParameterSpace) {
     EXPECT_GE(c.fibres.diagonal.k2, 0.01 * (1 - 1e-5));
     EXPECT_LE(c.fibres.diagonal.k2, 600.0 * (1 + 1e-5));
     EXPECT_GT(c.loads().back(), 0.0);
+    dispersed += c.fibres.kappa > 0.0;
+    EXPECT_TRUE(c.fibres.kappa == 0.0 || (c.fibres.kappa >= 0.02 && c.fibres.kappa <= 0.25));
     if (c.is_tube()) {
       ++tubes;
       const double rh = c.geometry.radius / c.geometry.thickness;
@@ -84,6 +86,8 @@ TEST(Sweep, DrawsStayInsideTheDocumentedParameterSpace) {
   EXPECT_GT(sheets, 5);
   EXPECT_GT(wlc, 20);
   EXPECT_GT(four, 5);
+  EXPECT_GT(dispersed, 5);
+  EXPECT_LT(dispersed, 40);
   EXPECT_GT(open, 5);
   EXPECT_GT(fixed, 5);
   EXPECT_GT(force, 5);
@@ -107,11 +111,13 @@ TEST(Sweep, OpenTubeLoadsReachTheTargetStrainOrTheFibreLimit) {
     const double l1 = st.lambda_theta, l2 = st.lambda_z;
     const double strain =
         std::max({std::abs(std::log(l1)), std::abs(std::log(l2)), std::abs(std::log(l1 * l2))});
-    const double a = c.fibres.alpha_deg * M_PI / 180.0;
-    const double E = l1 * l1 * std::sin(a) * std::sin(a) + l2 * l2 * std::cos(a) * std::cos(a) - 1;
+    const double a = c.fibres.alpha_deg * M_PI / 180.0, k = c.fibres.kappa;
+    const double i1 = l1 * l1 + l2 * l2 + 1.0 / (l1 * l1 * l2 * l2);
+    auto strain_of = [&](double i4) { return k * (i1 - 3) + (1 - 3 * k) * (i4 - 1); };
+    const double E = strain_of(l1 * l1 * std::sin(a) * std::sin(a) + l2 * l2 * std::cos(a) * std::cos(a));
     double expo = E > 0 ? c.fibres.diagonal.k2 * E * E : 0.0;
     if (c.fibres.layout == dpd::FibreConfig::Layout::four_fibre) {
-      const double Ec = l1 * l1 - 1, Ea = l2 * l2 - 1;
+      const double Ec = strain_of(l1 * l1), Ea = strain_of(l2 * l2);
       expo = std::max({expo, Ec > 0 ? c.fibres.circumferential.k2 * Ec * Ec : 0.0,
                        Ea > 0 ? c.fibres.axial.k2 * Ea * Ea : 0.0});
     }
