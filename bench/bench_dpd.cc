@@ -6,8 +6,11 @@
 /// pressure sweep of the table-1 tube (0-20 kPa, 21 load steps, Newton).
 ///
 /// Counter `particle_steps_per_s` = particles x iterations / CPU second (one core: every
-/// benchmark is single threaded). Run with `--benchmark_repetitions=5
-/// --benchmark_report_aggregates_only=true` on a shared machine and read the minimum/median.
+/// benchmark is single threaded, dpd::set_threads(1)), except the threaded_* benchmarks: the
+/// threaded step, forces, refresh and Hessian of >= 10^4-particle scenes on 1 and 2 threads
+/// (argument), in wall-clock time, with a table of their speed-ups at the end of the output.
+/// Run with `--benchmark_repetitions=5 --benchmark_report_aggregates_only=true` on a shared
+/// machine and read the minimum/median.
 #include "bench_support.h"
 
 #include <mesowall/dpd/mesh/paper_meshes.h>
@@ -15,6 +18,7 @@
 #include <mesowall/dpd/scene.h>
 #include <mesowall/dpd/simd.h>
 #include <mesowall/dpd/solvers/velocity_verlet.h>
+#include <mesowall/dpd/threads.h>
 #include <mesowall/dpd/terms/edge_forces.h>
 #include <mesowall/dpd/terms/luminal_pressure.h>
 
@@ -24,6 +28,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -58,10 +65,25 @@ SceneConfig paper_config(const std::string& mesh_name, MatrixConfig::Model model
   throw std::runtime_error("bench_dpd: no paper mesh '" + mesh_name + "'");
 }
 
+/// paper_config of a mesh enlarged to >= 10^4 particles: the table-2 sheet 1.45 x 1.45 larger
+/// (~12k particles), the table-1 tube refined twice and 1.5 x longer (~12k particles).
+SceneConfig large_config(const std::string& mesh_name, MatrixConfig::Model model) {
+  SceneConfig c = paper_config(mesh_name, model);
+  if (c.geometry.kind == GeometryConfig::Kind::tube) {
+    c.geometry.refinement = 2;
+    c.geometry.length *= 1.5;
+  } else {
+    c.geometry.width *= 1.45;
+    c.geometry.length *= 1.45;
+  }
+  return c;
+}
+
 /// A scene of the case with every term on, in a stretched, slightly perturbed state (fibres in
-/// tension, so the exponential branch is exercised), coefficients refreshed there.
-Scene loaded_scene(const std::string& mesh_name, MatrixConfig::Model model) {
-  Scene s = build_scene(paper_config(mesh_name, model));
+/// tension, so the exponential branch is exercised), coefficients refreshed there; large: on the
+/// mesh of large_config().
+Scene loaded_scene(const std::string& mesh_name, MatrixConfig::Model model, bool large = false) {
+  Scene s = build_scene(large ? large_config(mesh_name, model) : paper_config(mesh_name, model));
   Positions& x = s.particles.x;
   if (s.config.geometry.kind == GeometryConfig::Kind::tube) {
     x.topRows(2) *= 1.10; // lambda_theta
@@ -228,6 +250,92 @@ void bm_full_step(benchmark::State& state, std::string mesh_name, MatrixConfig::
   set_rate(state, n);
 }
 
+/// The threaded full step (scene.h "Threads") of a >= 10^4-particle scene on state.range(0)
+/// threads (set_threads): refresh, Scene::forces() (the parallel passes), damped update (in
+/// parallel chunks); the
+/// `part` 1 runs Scene::forces() alone, 2 update_state() alone (serial), to split the step.
+/// Wall-clock time (several threads).
+void bm_threaded(benchmark::State& state, std::string mesh_name, MatrixConfig::Model model,
+                 int part) {
+  const int n_threads = static_cast<int>(state.range(0));
+  set_threads(n_threads);
+  Scene s = loaded_scene(mesh_name, model, true);
+  Particles& p = s.particles;
+  const double dt = 0.1 * std::sqrt(p.mass.minCoeff() / s.stiffness_bound(p.x));
+  const Eigen::Index n = p.size();
+  const Positions x0 = p.x;
+  long k = 0;
+  for (auto _ : state) {
+    if (part != 1)
+      s.update_state();
+    if (part != 2)
+      s.forces(p.x, p.f);
+    if (part == 0) {
+      double* v = p.v.data();
+      double* x = p.x.data();
+      const double* f = p.f.data();
+      const double* m = p.mass.data();
+      parallel_chunks(static_cast<std::size_t>(n), refresh_chunk,
+                      [&](std::size_t i0, std::size_t i1) {
+                        for (std::size_t i = i0; i < i1; ++i) {
+                          const double c = dt / m[i];
+                          for (std::size_t a = 0; a < 3; ++a) {
+                            v[3 * i + a] = 0.999 * v[3 * i + a] + c * f[3 * i + a];
+                            x[3 * i + a] += dt * v[3 * i + a];
+                          }
+                        }
+                      });
+    }
+    benchmark::ClobberMemory();
+    if (++k % 2000 == 0) {
+      state.PauseTiming();
+      p.x = x0;
+      p.v.setZero();
+      state.ResumeTiming();
+    }
+  }
+  set_threads(1);
+  if (!p.x.allFinite())
+    state.SkipWithError("non-finite state");
+  state.counters["threads"] = n_threads;
+  state.counters["blocks"] = s.partition().n_blocks;
+  set_rate(state, n);
+}
+
+/// Scene::hessian() (the parallel triplet assembly) of a >= 10^4-particle scene on
+/// state.range(0) threads.
+void bm_threaded_hessian(benchmark::State& state, std::string mesh_name,
+                         MatrixConfig::Model model) {
+  const int n_threads = static_cast<int>(state.range(0));
+  set_threads(n_threads);
+  Scene s = loaded_scene(mesh_name, model, true);
+  Triplets h;
+  for (auto _ : state) {
+    s.hessian(s.particles.x, false, h);
+    benchmark::DoNotOptimize(h.data());
+    benchmark::ClobberMemory();
+  }
+  set_threads(1);
+  state.counters["threads"] = n_threads;
+  state.counters["triplets"] = static_cast<double>(h.size());
+  set_rate(state, s.particles.size());
+}
+
+/// The cost of the three barriers of one threaded force evaluation: three empty parallel passes
+/// of 23, 11 and 11 tasks (the partition of a ~12k-particle scene) on state.range(0) threads.
+void bm_threaded_barriers(benchmark::State& state) {
+  const int n_threads = static_cast<int>(state.range(0));
+  set_threads(n_threads);
+  std::vector<double> sink(64, 0.0);
+  for (auto _ : state) {
+    for (std::size_t n : {23, 11, 11})
+      parallel_for_each(n, [&](std::size_t k) { benchmark::DoNotOptimize(sink[k] += 1.0); });
+    benchmark::ClobberMemory();
+  }
+  set_threads(1);
+  state.counters["threads"] = n_threads;
+}
+
 /// VelocityVerlet::step() with a coefficient refresh every step and its energy audit.
 void bm_verlet_step(benchmark::State& state, std::string mesh_name, MatrixConfig::Model model) {
   Scene s = loaded_scene(mesh_name, model);
@@ -313,12 +421,93 @@ void register_all() {
               ->ComputeStatistics("min", minimum);
       }
     }
+    for (const auto& [mesh, label] : {std::pair{sheet, "sheet"}, std::pair{tube, "tube"}}) {
+      const std::string base = std::string(label) + "_large" + tag;
+      const char* parts[] = {"threaded_step/", "threaded_forces/", "threaded_update_state/"};
+      for (int part = 0; part < 3; ++part)
+        benchmark::RegisterBenchmark((parts[part] + base).c_str(), bm_threaded, mesh, model, part)
+            ->Arg(1)
+            ->Arg(2)
+            ->UseRealTime()
+            ->Unit(benchmark::kMicrosecond)
+            ->ComputeStatistics("min", minimum);
+      benchmark::RegisterBenchmark(("threaded_hessian/" + base).c_str(), bm_threaded_hessian,
+                                   mesh, model)
+          ->Arg(1)
+          ->Arg(2)
+          ->UseRealTime()
+          ->Unit(benchmark::kMicrosecond)
+          ->ComputeStatistics("min", minimum);
+    }
+    if (model == M::wlc_pow)
+      benchmark::RegisterBenchmark("threaded_barriers", bm_threaded_barriers)
+          ->Arg(1)
+          ->Arg(2)
+          ->UseRealTime()
+          ->Unit(benchmark::kMicrosecond)
+          ->ComputeStatistics("min", minimum);
     benchmark::RegisterBenchmark(("tube_sweep_21_steps" + tag).c_str(), bm_tube_sweep, model)
         ->Unit(benchmark::kMillisecond)
         ->UseRealTime()
         ->MinTime(2.0);
   }
 }
+
+/// The console output plus, at the end, the speed-up of every threaded_* benchmark against its
+/// 1-thread run (the "min" aggregate where repetitions ran, else the single run).
+class SpeedupReporter : public benchmark::ConsoleReporter {
+ public:
+  void ReportRuns(const std::vector<Run>& runs) override {
+    ConsoleReporter::ReportRuns(runs);
+    for (const Run& r : runs) {
+      const std::string name = r.run_name.function_name;
+      if (name.rfind("threaded_", 0) != 0 || r.error_occurred)
+        continue;
+      const bool aggregate = r.run_type == Run::RT_Aggregate;
+      if (aggregate && r.aggregate_name != "min")
+        continue;
+      const std::string args = r.run_name.args;
+      const int threads = std::atoi(args.c_str());
+      Row& row = rows_[name];
+      if (aggregate || !row.from_aggregate[threads]) {
+        const double us = r.GetAdjustedRealTime() * (r.time_unit == benchmark::kMicrosecond ? 1.0
+                                                     : r.time_unit == benchmark::kMillisecond ? 1e3
+                                                     : r.time_unit == benchmark::kSecond ? 1e6
+                                                                                          : 1e-3);
+        if (!aggregate && row.us.count(threads))
+          row.us[threads] = std::min(row.us[threads], us);
+        else
+          row.us[threads] = us;
+        row.from_aggregate[threads] = aggregate;
+        const auto it = r.counters.find("particles");
+        if (it != r.counters.end())
+          row.particles = it->second.value;
+      }
+    }
+  }
+  void Finalize() override {
+    ConsoleReporter::Finalize();
+    if (rows_.empty())
+      return;
+    std::printf("\n%-40s %9s %7s %12s %16s %8s\n", "threaded benchmark", "particles", "threads",
+                "us/step", "particle-steps/s", "speed-up");
+    for (const auto& [name, row] : rows_)
+      for (const auto& [threads, us] : row.us) {
+        const auto one = row.us.find(1);
+        const double speedup = one != row.us.end() ? one->second / us : 0.0;
+        std::printf("%-40s %9.0f %7d %12.1f %16.4g %8.2f\n", name.c_str(), row.particles, threads,
+                    us, row.particles / (us * 1e-6), speedup);
+      }
+  }
+
+ private:
+  struct Row {
+    double particles = 0.0;
+    std::map<int, double> us;
+    std::map<int, bool> from_aggregate;
+  };
+  std::map<std::string, Row> rows_;
+};
 
 } // namespace
 
@@ -327,7 +516,9 @@ int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv))
     return 1;
-  benchmark::RunSpecifiedBenchmarks();
+  set_threads(1); // the threaded_* benchmarks set their own count
+  SpeedupReporter reporter;
+  benchmark::RunSpecifiedBenchmarks(&reporter);
   benchmark::Shutdown();
   return 0;
 }

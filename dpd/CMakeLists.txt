@@ -3,6 +3,10 @@ file(GLOB_RECURSE MESOWALL_DPD_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_
 add_library(mesowall_dpd STATIC ${MESOWALL_DPD_SOURCES})
 target_include_directories(mesowall_dpd PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(mesowall_dpd PUBLIC mesowall_common Eigen3::Eigen Threads::Threads)
+# oneTBB (deal.II's dependency, also found without it): the parallel passes of the scene's forces,
+# energies and Hessian triplets (threads.h). Private: no TBB header is in dpd's public headers.
+find_package(TBB REQUIRED)
+target_link_libraries(mesowall_dpd PRIVATE TBB::tbb)
 # SuiteSparse CHOLMOD and UMFPACK (Debian libsuitesparse-dev; METIS through them): the sparse
 # factorizations of Newton's tangent (solvers/sparse_direct.h). Private: no SuiteSparse header is
 # in dpd's public headers.

@@ -1,5 +1,6 @@
 #include <mesowall/dpd/simd.h>
 #include <mesowall/dpd/thickness.h>
+#include <mesowall/dpd/threads.h>
 
 #include <Eigen/Geometry>
 
@@ -188,28 +189,39 @@ void ThicknessField::compute(const Positions& x, Eigen::VectorXd& hp, Eigen::Vec
   const int* t = tri_.data();
   const double* h0A0 = h0A0_.data();
   double* htp = ht.data();
-  triangle_thickness_kernel(static_cast<std::size_t>(n_t), X, t, h0A0, htp);
+  // Every value below is computed alone from its inputs: the chunks of the parallel loops
+  // (threads.h) do not change it.
+  parallel_chunks(static_cast<std::size_t>(n_t), refresh_chunk, [&](std::size_t k0, std::size_t k1) {
+    triangle_thickness_kernel(k1 - k0, X, t + 3 * k0, h0A0 + k0, htp + k0);
+  });
   // Matrix particles (those in a triangle): mean over incident triangles.
   double* hpp = hp.data();
-  const std::size_t n_m = mean_particle_.size();
-  for (std::size_t q = 0; q < n_m; ++q) {
-    const int b = inc_start_[q], e = inc_start_[q + 1];
-    double sum = 0.0;
-    for (int r = b; r < e; ++r)
-      sum += htp[inc_tri_[static_cast<std::size_t>(r)]];
-    hpp[mean_particle_[q]] = sum * inv_count_[q];
-  }
+  parallel_chunks(mean_particle_.size(), refresh_chunk, [&](std::size_t q0, std::size_t q1) {
+    for (std::size_t q = q0; q < q1; ++q) {
+      const int b = inc_start_[q], e = inc_start_[q + 1];
+      double sum = 0.0;
+      for (int r = b; r < e; ++r)
+        sum += htp[inc_tri_[static_cast<std::size_t>(r)]];
+      hpp[mean_particle_[q]] = sum * inv_count_[q];
+    }
+  });
   // Fibre particles: eqs. 2.4-2.5 (the bound triangle's vertex thicknesses are final above).
   // In blocks: squared distances and vertex thicknesses gathered, then the weights on contiguous
-  // arrays (square roots, division and the D = 0 select vectorize), then stored.
+  // arrays (square roots, division and the D = 0 select vectorize), then stored. Blocks of one
+  // (a bound particle is also a vertex) stay in order.
   const std::size_t n_b = fibre_particle_.size();
-  for (std::size_t k0 = 0; k0 < n_b; k0 += fibre_block_) {
-    const std::size_t nb = std::min(fibre_block_, n_b - k0);
-    const int* fb = fibre_particle_.data() + k0;
-    const int* v = fibre_vertex_.data() + 3 * k0;
-    static_assert(max_fibre_block == fibre_kernel_block);
-    fibre_thickness_block(nb, X, fb, v, hpp);
-  }
+  static_assert(max_fibre_block == fibre_kernel_block);
+  const auto fibre_blocks = [&](std::size_t c0, std::size_t c1) {
+    for (std::size_t k0 = c0; k0 < c1; k0 += fibre_block_) {
+      const std::size_t nb = std::min(fibre_block_, c1 - k0);
+      fibre_thickness_block(nb, X, fibre_particle_.data() + k0, fibre_vertex_.data() + 3 * k0,
+                            hpp);
+    }
+  };
+  if (fibre_block_ == max_fibre_block)
+    parallel_chunks(n_b, 32 * max_fibre_block, fibre_blocks);
+  else
+    fibre_blocks(0, n_b);
   for (int p : isolated_)
     hpp[p] = h0_particle_[p];
 }

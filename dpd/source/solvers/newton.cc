@@ -227,16 +227,7 @@ class NewtonSteps {
   /// options ask for it, else its Hessian), with an explicit zero diagonal; the right-hand side
   /// (the free forces) and the scale of the diagonal.
   void assemble_tangent() {
-    triplets_.clear();
-    symmetric_ = true;
-    for (const auto& term : scene_.terms) {
-      if (options_.full_load_tangents && term->has_full_tangent()) {
-        term->add_full_tangent(p_.x, triplets_);
-        symmetric_ = false;
-      } else if (term->has_hessian()) {
-        term->add_hessian(p_.x, triplets_);
-      }
-    }
+    symmetric_ = scene_.hessian(p_.x, options_.full_load_tangents, triplets_);
     reduced_.clear();
     reduced_.reserve(triplets_.size() + static_cast<std::size_t>(n_free_));
     for (const auto& t : triplets_) {
@@ -422,9 +413,7 @@ class NewtonSteps {
 
   /// Free-force norm at the trial positions (infinity if not finite).
   double trial_residual() {
-    ftrial_.setZero();
-    for (const auto& term : scene_.terms)
-      term->add_forces(p_.x, ftrial_);
+    scene_.forces(p_.x, ftrial_);
     const double rt = free_norm(ftrial_, constraints_);
     return std::isfinite(rt) ? rt : std::numeric_limits<double>::infinity();
   }

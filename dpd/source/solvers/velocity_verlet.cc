@@ -104,9 +104,7 @@ void VelocityVerlet::drag_forces(const Positions& v) {
 void VelocityVerlet::conservative_forces() {
   // forces only: the energies are state functions, evaluated when the audit is read
   Particles& p = scene_.particles;
-  p.f.setZero(3, p.x.cols());
-  for (const auto& term : scene_.terms)
-    term->add_forces(p.x, p.f);
+  scene_.forces(p.x, p.f);
   stale_ = true;
 }
 

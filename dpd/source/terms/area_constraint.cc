@@ -1,6 +1,7 @@
 #include <mesowall/dpd/simd.h>
 #include <mesowall/dpd/terms/area_constraint.h>
 #include <mesowall/dpd/terms/term_geometry.h>
+#include <mesowall/dpd/threads.h>
 
 #include <algorithm>
 #include <cmath>
@@ -83,13 +84,19 @@ void AreaConstraint::update_coefficients_with(const Particles& particles,
   terms::check_triangle_thickness_count("AreaConstraint::update_coefficients_with",
                                         triangle_thickness.size(), n_t);
   // ht = h0A0 / A exactly as in update_coefficients(); A = 0 (or NaN) gives a non-finite ht
-  area_coefficients(n_t, k_a_, triangle_thickness.data(), h0_.data(), a0_.data(), h_.data(),
-                    c_.data());
+  parallel_chunks(n_t, refresh_chunk, [&](std::size_t t0, std::size_t t1) {
+    area_coefficients(t1 - t0, k_a_, triangle_thickness.data() + t0, h0_.data() + t0,
+                      a0_.data() + t0, h_.data() + t0, c_.data() + t0);
+  });
 }
 
 double AreaConstraint::energy(const Positions& x) const {
+  return energy_range(x, 0, tri_.size());
+}
+
+double AreaConstraint::energy_range(const Positions& x, std::size_t t0, std::size_t t1) const {
   double e = 0.0;
-  for (std::size_t t = 0; t < tri_.size(); ++t) {
+  for (std::size_t t = t0; t < t1; ++t) {
     const auto& v = tri_[t];
     const double a = 0.5 * (x.col(v[1]) - x.col(v[0])).cross(x.col(v[2]) - x.col(v[0])).norm();
     const double da = a - a0_[t];
@@ -159,7 +166,36 @@ void AreaConstraint::add_forces(const Positions& xm, Positions& fm) const {
   // latency per triangle dominated the one-pass loop); (3) the scatter, with the edge vectors
   // recomputed from the positions. The same operations in the same order as one pass: the forces
   // are bitwise those of the one-pass loop.
-  area_forces(tri_.size(), tri_.data(), c_.data(), a0_.data(), xm.data(), fm.data());
+  forces_range(xm, fm, 0, tri_.size());
+}
+
+void AreaConstraint::forces_range(const Positions& x, Positions& f, std::size_t t0,
+                                  std::size_t t1) const {
+  area_forces(t1 - t0, tri_.data() + t0, c_.data() + t0, a0_.data() + t0, x.data(), f.data());
+}
+
+bool AreaConstraint::partition(const BlockPartition& p) {
+  groups_.build(p, tri_);
+  return true;
+}
+
+double AreaConstraint::energy_group(const Positions& x, std::size_t g) const {
+  double e = 0.0;
+  for (const auto& r : groups_.runs(g))
+    e += energy_range(x, r[0], r[1]);
+  return e;
+}
+
+void AreaConstraint::add_forces_group(const Positions& x, Positions& f, std::size_t g) const {
+  for (const auto& r : groups_.runs(g))
+    forces_range(x, f, r[0], r[1]);
+}
+
+void AreaConstraint::add_hessian_group(const Positions& x, Triplets& hessian,
+                                       std::size_t g) const {
+  hessian.reserve(hessian.size() + 81 * groups_.size(g));
+  for (const auto& r : groups_.runs(g))
+    hessian_range(x, hessian, r[0], r[1]);
 }
 
 double AreaConstraint::stiffness_bound(const Positions& x) const {
@@ -180,10 +216,15 @@ double AreaConstraint::stiffness_bound(const Positions& x) const {
 
 void AreaConstraint::add_hessian(const Positions& x, Triplets& hessian) const {
   hessian.reserve(hessian.size() + 81 * tri_.size());
+  hessian_range(x, hessian, 0, tri_.size());
+}
+
+void AreaConstraint::hessian_range(const Positions& x, Triplets& hessian, std::size_t t0,
+                                   std::size_t t1) const {
   Eigen::Matrix<double, 9, 9> ha;
   Eigen::Matrix<double, 9, 1> ga;
   Vector3d g[3];
-  for (std::size_t t = 0; t < tri_.size(); ++t) {
+  for (std::size_t t = t0; t < t1; ++t) {
     const int v[3] = {tri_[t][0], tri_[t][1], tri_[t][2]};
     const Vector3d p[3] = {x.col(v[0]), x.col(v[1]), x.col(v[2])};
     const double a = terms::triangle_area_gradient(p[0], p[1], p[2], g);

@@ -32,8 +32,13 @@ FibreMatrixBinding::FibreMatrixBinding(const WallMesh& mesh, double k_mf)
 }
 
 double FibreMatrixBinding::energy(const Positions& x) const {
+  return energy_range(x, 0, p_.size());
+}
+
+double FibreMatrixBinding::energy_range(const Positions& x, std::size_t b0,
+                                        std::size_t b1) const {
   double e = 0.0;
-  for (std::size_t b = 0; b < p_.size(); ++b) {
+  for (std::size_t b = b0; b < b1; ++b) {
     const auto& p = p_[b];
     const auto& w = w_[b];
     const Vector3d d =
@@ -43,11 +48,39 @@ double FibreMatrixBinding::energy(const Positions& x) const {
   return e;
 }
 
-void FibreMatrixBinding::add_forces(const Positions& xm, Positions& fm) const {
+void FibreMatrixBinding::add_forces(const Positions& x, Positions& f) const {
+  forces_range(x, f, 0, p_.size());
+}
+
+bool FibreMatrixBinding::partition(const BlockPartition& p) {
+  groups_.build(p, p_);
+  return true;
+}
+
+double FibreMatrixBinding::energy_group(const Positions& x, std::size_t g) const {
+  double e = 0.0;
+  for (const auto& r : groups_.runs(g))
+    e += energy_range(x, r[0], r[1]);
+  return e;
+}
+
+void FibreMatrixBinding::add_forces_group(const Positions& x, Positions& f, std::size_t g) const {
+  for (const auto& r : groups_.runs(g))
+    forces_range(x, f, r[0], r[1]);
+}
+
+void FibreMatrixBinding::add_hessian_group(const Positions&, Triplets& hessian,
+                                           std::size_t g) const {
+  hessian.reserve(hessian.size() + 48 * groups_.size(g));
+  for (const auto& r : groups_.runs(g))
+    hessian_range(hessian, r[0], r[1]);
+}
+
+void FibreMatrixBinding::forces_range(const Positions& xm, Positions& fm, std::size_t b0,
+                                      std::size_t b1) const {
   const double* x = xm.data();
   double* f = fm.data();
-  const std::size_t n_b = p_.size();
-  for (std::size_t b = 0; b < n_b; ++b) {
+  for (std::size_t b = b0; b < b1; ++b) {
     const auto& p = p_[b];
     const auto& w = w_[b];
     const int i0 = 3 * p[0], i1 = 3 * p[1], i2 = 3 * p[2], i3 = 3 * p[3];
@@ -69,7 +102,11 @@ double FibreMatrixBinding::stiffness_bound(const Positions&) const {
 
 void FibreMatrixBinding::add_hessian(const Positions&, Triplets& hessian) const {
   hessian.reserve(hessian.size() + 48 * p_.size());
-  for (std::size_t b = 0; b < p_.size(); ++b)
+  hessian_range(hessian, 0, p_.size());
+}
+
+void FibreMatrixBinding::hessian_range(Triplets& hessian, std::size_t b0, std::size_t b1) const {
+  for (std::size_t b = b0; b < b1; ++b)
     for (int r = 0; r < 4; ++r)
       for (int c = 0; c < 4; ++c) {
         const double v = k_ * w_[b][r] * w_[b][c];

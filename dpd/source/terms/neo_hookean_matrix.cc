@@ -55,6 +55,25 @@ NeoHookeanMatrix::NeoHookeanMatrix(const WallMesh& mesh, double mu0) {
   scratch_.assign(static_cast<std::size_t>(n), 0.0);
 }
 
+double NeoHookeanMatrix::spring_energy(const Positions& x, std::size_t s0,
+                                       std::size_t s1) const {
+  double e = 0.0;
+  for (std::size_t s = s0; s < s1; ++s)
+    e += 0.5 * k_[s] * (x.col(springs_[s][0]) - x.col(springs_[s][1])).squaredNorm();
+  return e;
+}
+
+double NeoHookeanMatrix::triangle_energy(const Positions& x, std::size_t t0,
+                                         std::size_t t1) const {
+  double e = 0.0;
+  for (std::size_t t = t0; t < t1; ++t) {
+    const auto& v = tri_[t];
+    const double a = 0.5 * (x.col(v[1]) - x.col(v[0])).cross(x.col(v[2]) - x.col(v[0])).norm();
+    e += c_[t] / (a * a) - e0_[t];
+  }
+  return e;
+}
+
 double NeoHookeanMatrix::energy(const Positions& x) const {
   double e = 0.0;
   for (std::size_t s = 0; s < springs_.size(); ++s)
@@ -67,14 +86,19 @@ double NeoHookeanMatrix::energy(const Positions& x) const {
   return e;
 }
 
-void NeoHookeanMatrix::add_forces(const Positions& x, Positions& f) const {
-  for (std::size_t s = 0; s < springs_.size(); ++s) {
+void NeoHookeanMatrix::spring_forces(const Positions& x, Positions& f, std::size_t s0,
+                                     std::size_t s1) const {
+  for (std::size_t s = s0; s < s1; ++s) {
     const int i = springs_[s][0], j = springs_[s][1];
     const Vector3d fi = -k_[s] * (x.col(i) - x.col(j));
     f.col(i) += fi;
     f.col(j) -= fi;
   }
-  for (std::size_t t = 0; t < tri_.size(); ++t) {
+}
+
+void NeoHookeanMatrix::triangle_forces(const Positions& x, Positions& f, std::size_t t0,
+                                       std::size_t t1) const {
+  for (std::size_t t = t0; t < t1; ++t) {
     const auto& v = tri_[t];
     const Vector3d p0 = x.col(v[0]), p1 = x.col(v[1]), p2 = x.col(v[2]);
     const Vector3d n = (p1 - p0).cross(p2 - p0);
@@ -86,6 +110,42 @@ void NeoHookeanMatrix::add_forces(const Positions& x, Positions& f) const {
     f.col(v[1]) += k * n.cross(p0 - p2);
     f.col(v[2]) += k * n.cross(p1 - p0);
   }
+}
+
+void NeoHookeanMatrix::add_forces(const Positions& x, Positions& f) const {
+  spring_forces(x, f, 0, springs_.size());
+  triangle_forces(x, f, 0, tri_.size());
+}
+
+bool NeoHookeanMatrix::partition(const BlockPartition& p) {
+  spring_groups_.build(p, springs_);
+  triangle_groups_.build(p, tri_);
+  return true;
+}
+
+double NeoHookeanMatrix::energy_group(const Positions& x, std::size_t g) const {
+  double e = 0.0;
+  for (const auto& r : spring_groups_.runs(g))
+    e += spring_energy(x, r[0], r[1]);
+  for (const auto& r : triangle_groups_.runs(g))
+    e += triangle_energy(x, r[0], r[1]);
+  return e;
+}
+
+void NeoHookeanMatrix::add_forces_group(const Positions& x, Positions& f, std::size_t g) const {
+  for (const auto& r : spring_groups_.runs(g))
+    spring_forces(x, f, r[0], r[1]);
+  for (const auto& r : triangle_groups_.runs(g))
+    triangle_forces(x, f, r[0], r[1]);
+}
+
+void NeoHookeanMatrix::add_hessian_group(const Positions& x, Triplets& hessian,
+                                         std::size_t g) const {
+  hessian.reserve(hessian.size() + 36 * spring_groups_.size(g) + 81 * triangle_groups_.size(g));
+  for (const auto& r : spring_groups_.runs(g))
+    spring_hessian(hessian, r[0], r[1]);
+  for (const auto& r : triangle_groups_.runs(g))
+    triangle_hessian(x, hessian, r[0], r[1]);
 }
 
 double NeoHookeanMatrix::stiffness_bound(const Positions& x) const {
@@ -110,7 +170,12 @@ double NeoHookeanMatrix::stiffness_bound(const Positions& x) const {
 
 void NeoHookeanMatrix::add_hessian(const Positions& x, Triplets& hessian) const {
   hessian.reserve(hessian.size() + 36 * springs_.size() + 81 * tri_.size());
-  for (std::size_t s = 0; s < springs_.size(); ++s) {
+  spring_hessian(hessian, 0, springs_.size());
+  triangle_hessian(x, hessian, 0, tri_.size());
+}
+
+void NeoHookeanMatrix::spring_hessian(Triplets& hessian, std::size_t s0, std::size_t s1) const {
+  for (std::size_t s = s0; s < s1; ++s) {
     const Eigen::Matrix3d k = k_[s] * Eigen::Matrix3d::Identity();
     const int i = springs_[s][0], j = springs_[s][1];
     terms::push_block(hessian, i, i, k);
@@ -118,10 +183,14 @@ void NeoHookeanMatrix::add_hessian(const Positions& x, Triplets& hessian) const 
     terms::push_block(hessian, i, j, -k);
     terms::push_block(hessian, j, i, -k);
   }
+}
+
+void NeoHookeanMatrix::triangle_hessian(const Positions& x, Triplets& hessian, std::size_t t0,
+                                        std::size_t t1) const {
   Eigen::Matrix<double, 9, 9> ha;
   Eigen::Matrix<double, 9, 1> ga;
   Vector3d g[3];
-  for (std::size_t t = 0; t < tri_.size(); ++t) {
+  for (std::size_t t = t0; t < t1; ++t) {
     const int v[3] = {tri_[t][0], tri_[t][1], tri_[t][2]};
     const Vector3d p[3] = {x.col(v[0]), x.col(v[1]), x.col(v[2])};
     const double a = terms::triangle_area_gradient(p[0], p[1], p[2], g);

@@ -20,9 +20,9 @@ void PairBondTerm<Law>::finish_bonds() {
 }
 
 template <class Law>
-double PairBondTerm<Law>::energy(const Positions& x) const {
+double PairBondTerm<Law>::energy_range(const Positions& x, std::size_t b0, std::size_t b1) const {
   double e = 0.0;
-  for (std::size_t b = 0; b < bonds_.size(); ++b) {
+  for (std::size_t b = b0; b < b1; ++b) {
     const double l = (x.col(bonds_[b][0]) - x.col(bonds_[b][1])).norm();
     e += law_.at_length(b, l).u;
   }
@@ -30,15 +30,20 @@ double PairBondTerm<Law>::energy(const Positions& x) const {
 }
 
 template <class Law>
-void PairBondTerm<Law>::add_forces(const Positions& xm, Positions& fm) const {
+double PairBondTerm<Law>::energy(const Positions& x) const {
+  return energy_range(x, 0, bonds_.size());
+}
+
+template <class Law>
+void PairBondTerm<Law>::forces_range(const Positions& xm, Positions& fm, std::size_t b0,
+                                     std::size_t b1) const {
   if constexpr (Law::blocked_forces) {
-    law_.add_forces(bonds_.data(), bonds_.size(), xm.data(), fm.data());
+    law_.add_forces(bonds_.data(), b0, b1 - b0, xm.data(), fm.data());
   } else {
     const double* x = xm.data();
     double* f = fm.data();
     const std::array<int, 2>* bd = bonds_.data();
-    const std::size_t n_b = bonds_.size();
-    for (std::size_t b = 0; b < n_b; ++b) {
+    for (std::size_t b = b0; b < b1; ++b) {
       const int i = 3 * bd[b][0], j = 3 * bd[b][1];
       const double dx = x[i] - x[j], dy = x[i + 1] - x[j + 1], dz = x[i + 2] - x[j + 2];
       double c;
@@ -56,6 +61,39 @@ void PairBondTerm<Law>::add_forces(const Positions& xm, Positions& fm) const {
 }
 
 template <class Law>
+void PairBondTerm<Law>::add_forces(const Positions& x, Positions& f) const {
+  forces_range(x, f, 0, bonds_.size());
+}
+
+template <class Law>
+bool PairBondTerm<Law>::partition(const BlockPartition& p) {
+  groups_.build(p, bonds_);
+  return true;
+}
+
+template <class Law>
+double PairBondTerm<Law>::energy_group(const Positions& x, std::size_t g) const {
+  double e = 0.0;
+  for (const auto& r : groups_.runs(g))
+    e += energy_range(x, r[0], r[1]);
+  return e;
+}
+
+template <class Law>
+void PairBondTerm<Law>::add_forces_group(const Positions& x, Positions& f, std::size_t g) const {
+  for (const auto& r : groups_.runs(g))
+    forces_range(x, f, r[0], r[1]);
+}
+
+template <class Law>
+void PairBondTerm<Law>::add_hessian_group(const Positions& x, Triplets& hessian,
+                                          std::size_t g) const {
+  hessian.reserve(hessian.size() + 36 * groups_.size(g));
+  for (const auto& r : groups_.runs(g))
+    hessian_range(x, hessian, r[0], r[1]);
+}
+
+template <class Law>
 double PairBondTerm<Law>::stiffness_bound(const Positions& x) const {
   std::fill(scratch_.begin(), scratch_.end(), 0.0);
   for (std::size_t b = 0; b < bonds_.size(); ++b) {
@@ -70,7 +108,13 @@ double PairBondTerm<Law>::stiffness_bound(const Positions& x) const {
 template <class Law>
 void PairBondTerm<Law>::add_hessian(const Positions& x, Triplets& hessian) const {
   hessian.reserve(hessian.size() + 36 * bonds_.size());
-  for (std::size_t b = 0; b < bonds_.size(); ++b) {
+  hessian_range(x, hessian, 0, bonds_.size());
+}
+
+template <class Law>
+void PairBondTerm<Law>::hessian_range(const Positions& x, Triplets& hessian, std::size_t b0,
+                                      std::size_t b1) const {
+  for (std::size_t b = b0; b < b1; ++b) {
     const int i = bonds_[b][0], j = bonds_[b][1];
     const Eigen::Vector3d d = x.col(i) - x.col(j);
     const double l = d.norm();

@@ -1,6 +1,7 @@
 #include <mesowall/dpd/simd.h>
 #include <mesowall/dpd/terms/term_geometry.h>
 #include <mesowall/dpd/terms/wlc_pow_springs.h>
+#include <mesowall/dpd/threads.h>
 
 #include "pair_bond_term_impl.h"
 
@@ -198,13 +199,14 @@ void WlcPowSprings::update_coefficients(const Particles& particles) {
   const std::array<int, 2>* sp = bonds_.data();
   const double *alpha = alpha_.data(), *beta = beta_.data(), *gamma = gamma_.data();
   double *a = law_.a.data(), *kp = law_.kp.data(), *u0 = law_.u0.data();
-  const std::size_t n_s = bonds_.size();
-  for (std::size_t s = 0; s < n_s; ++s) {
-    const double as = 0.5 * (h[sp[s][0]] + h[sp[s][1]]) * alpha[s];
-    a[s] = as;
-    kp[s] = as * beta[s];
-    u0[s] = as * gamma[s];
-  }
+  parallel_chunks(bonds_.size(), refresh_chunk, [&](std::size_t s0, std::size_t s1) {
+    for (std::size_t s = s0; s < s1; ++s) {
+      const double as = 0.5 * (h[sp[s][0]] + h[sp[s][1]]) * alpha[s];
+      a[s] = as;
+      kp[s] = as * beta[s];
+      u0[s] = as * gamma[s];
+    }
+  });
 }
 
 void WlcPowSprings::spring_law(std::size_t s, double l, double& u, double& d1, double& d2) const {
@@ -290,14 +292,16 @@ void wlc_pow_forces(std::size_t n_s, const std::array<int, 2>* sp, const double*
 
 } // namespace
 
-void WlcPowLaw::add_forces(const std::array<int, 2>* springs, std::size_t n_s, const double* x,
-                           double* f) const {
+void WlcPowLaw::add_forces(const std::array<int, 2>* springs, std::size_t s0, std::size_t n_s,
+                           const double* x, double* f) const {
+  const std::array<int, 2>* sp = springs + s0;
+  const double *il = inv_lmax.data() + s0, *as = a.data() + s0, *kps = kp.data() + s0;
   if (m == 2.0)
-    wlc_pow_forces<2>(n_s, springs, inv_lmax.data(), a.data(), kp.data(), m, x, f);
+    wlc_pow_forces<2>(n_s, sp, il, as, kps, m, x, f);
   else if (m == 1.0)
-    wlc_pow_forces<1>(n_s, springs, inv_lmax.data(), a.data(), kp.data(), m, x, f);
+    wlc_pow_forces<1>(n_s, sp, il, as, kps, m, x, f);
   else
-    wlc_pow_forces<0>(n_s, springs, inv_lmax.data(), a.data(), kp.data(), m, x, f);
+    wlc_pow_forces<0>(n_s, sp, il, as, kps, m, x, f);
 }
 
 template class PairBondTerm<WlcPowLaw>;

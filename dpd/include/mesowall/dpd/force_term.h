@@ -2,6 +2,7 @@
 /// @file force_term.h
 /// @brief The interface every DPD effect implements (one header and source per term, terms/).
 
+#include <mesowall/dpd/partition.h>
 #include <mesowall/dpd/particles.h>
 
 #include <Eigen/SparseCore>
@@ -118,6 +119,18 @@ class ForceTerm {
       weight[i] = 0.0;
     }
   }
+
+  /// Groups the term's elements by the blocks of p (ElementGroups) for the scene's parallel
+  /// passes and returns true; then the *_group() functions below run group g of
+  /// [0, p.n_groups()) alone, and the groups together are the whole term. Default: false (the
+  /// scene calls energy(), add_forces() and add_hessian() on the whole term, serially).
+  virtual bool partition(const BlockPartition& p) { return false; }
+  /// energy() of the elements of group g (after partition() returned true).
+  virtual double energy_group(const Positions& x, std::size_t g) const { return 0.0; }
+  /// add_forces() of the elements of group g: writes only the particles of their blocks.
+  virtual void add_forces_group(const Positions& x, Positions& f, std::size_t g) const {}
+  /// add_hessian() of the elements of group g, in element order.
+  virtual void add_hessian_group(const Positions& x, Triplets& hessian, std::size_t g) const {}
 
   /// False for external loads (pressure, edge forces): their total force is not zero.
   virtual bool is_internal() const { return true; }

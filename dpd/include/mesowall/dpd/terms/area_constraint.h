@@ -37,11 +37,21 @@ class AreaConstraint : public ForceTerm {
   bool has_element_virials() const override { return true; }
   void for_each_element_virial(const Positions& x, const ElementVirialSink& sink) const override;
   std::optional<std::string> check(const Positions& x) const override;
+  /// Groups the triangles by the blocks of their vertices.
+  bool partition(const BlockPartition& p) override;
+  double energy_group(const Positions& x, std::size_t g) const override;
+  void add_forces_group(const Positions& x, Positions& f, std::size_t g) const override;
+  void add_hessian_group(const Positions& x, Triplets& hessian, std::size_t g) const override;
 
   /// Frozen thickness h_t of triangle t (mm).
   double thickness(std::size_t t) const { return h_[t]; }
 
  private:
+  double energy_range(const Positions& x, std::size_t t0, std::size_t t1) const;
+  void forces_range(const Positions& x, Positions& f, std::size_t t0, std::size_t t1) const;
+  void hessian_range(const Positions& x, Triplets& hessian, std::size_t t0, std::size_t t1) const;
+
+  ElementGroups groups_;
   std::vector<std::array<int, 3>> tri_;
   std::vector<double> a0_, h0_, h_; ///< reference area, reference and frozen thickness
   std::vector<double> h0a0_;        ///< h_t0 A_0t

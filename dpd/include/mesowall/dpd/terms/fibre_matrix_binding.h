@@ -33,10 +33,21 @@ class FibreMatrixBinding : public ForceTerm {
   bool has_element_virials() const override { return true; }
   void for_each_element_virial(const Positions& x, const ElementVirialSink& sink) const override;
 
+  /// Groups the bindings by the blocks of their four particles.
+  bool partition(const BlockPartition& p) override;
+  double energy_group(const Positions& x, std::size_t g) const override;
+  void add_forces_group(const Positions& x, Positions& f, std::size_t g) const override;
+  void add_hessian_group(const Positions& x, Triplets& hessian, std::size_t g) const override;
+
   /// Largest binding distance |d_j| at x (mm), a slip diagnostic.
   double max_distance(const Positions& x) const;
 
  private:
+  double energy_range(const Positions& x, std::size_t b0, std::size_t b1) const;
+  void forces_range(const Positions& x, Positions& f, std::size_t b0, std::size_t b1) const;
+  void hessian_range(Triplets& hessian, std::size_t b0, std::size_t b1) const;
+
+  ElementGroups groups_;
   /// Particles (fibre, v0, v1, v2) and weights (1, -b0, -b1, -b2): d = sum_k w_k x_k.
   std::vector<std::array<int, 4>> p_;
   std::vector<std::array<double, 4>> w_;

@@ -38,12 +38,26 @@ class NeoHookeanMatrix : public ForceTerm {
   bool has_element_virials() const override { return true; }
   void for_each_element_virial(const Positions& x, const ElementVirialSink& sink) const override;
   std::optional<std::string> check(const Positions& x) const override;
+  /// Groups the springs and the triangles by the blocks of their particles.
+  bool partition(const BlockPartition& p) override;
+  double energy_group(const Positions& x, std::size_t g) const override;
+  void add_forces_group(const Positions& x, Positions& f, std::size_t g) const override;
+  void add_hessian_group(const Positions& x, Triplets& hessian, std::size_t g) const override;
 
   /// Spring (i, j) pairs and their stiffnesses k_e (mN/mm).
   const std::vector<std::array<int, 2>>& springs() const { return springs_; }
   const std::vector<double>& spring_stiffness() const { return k_; }
 
  private:
+  double spring_energy(const Positions& x, std::size_t s0, std::size_t s1) const;
+  double triangle_energy(const Positions& x, std::size_t t0, std::size_t t1) const;
+  void spring_forces(const Positions& x, Positions& f, std::size_t s0, std::size_t s1) const;
+  void triangle_forces(const Positions& x, Positions& f, std::size_t t0, std::size_t t1) const;
+  void spring_hessian(Triplets& hessian, std::size_t s0, std::size_t s1) const;
+  void triangle_hessian(const Positions& x, Triplets& hessian, std::size_t t0,
+                        std::size_t t1) const;
+
+  ElementGroups spring_groups_, triangle_groups_;
   std::vector<std::array<int, 2>> springs_;
   std::vector<double> k_; ///< per spring
   std::vector<std::array<int, 3>> tri_;

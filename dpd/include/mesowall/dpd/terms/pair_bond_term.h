@@ -38,8 +38,9 @@ struct PairLawValue {
 ///   double severity, double l) const`: the check() message for n_bad violations of which bond b
 ///   (particles pair, length l) is the worst;
 /// - `static constexpr bool blocked_forces`, and if true `void add_forces(const std::array<int,2>*
-///   bonds, std::size_t n, const double* x, double* f) const`: a blocked, vectorised force loop,
-///   which must evaluate the same law (the law's only copy is the function both call).
+///   bonds, std::size_t b0, std::size_t n, const double* x, double* f) const`: a blocked,
+///   vectorised force loop over bonds b0 .. b0 + n - 1, which must evaluate the same law (the
+///   law's only copy is the function both call).
 /// The law's length-form and squared-length-form must be one computation (one function called
 /// by both), so that forces, energy and tangent cannot drift apart.
 template <class Law>
@@ -60,6 +61,11 @@ class PairBondTerm : public ForceTerm {
   /// add_virial() with unit weights (per-particle wall stresses, io/vtk.h).
   void for_each_element_virial(const Positions& x, const ElementVirialSink& sink) const override;
   std::optional<std::string> check(const Positions& x) const override;
+  /// Groups the bonds by the blocks of their two particles.
+  bool partition(const BlockPartition& p) override;
+  double energy_group(const Positions& x, std::size_t g) const override;
+  void add_forces_group(const Positions& x, Positions& f, std::size_t g) const override;
+  void add_hessian_group(const Positions& x, Triplets& hessian, std::size_t g) const override;
 
   /// Number of bonds.
   std::size_t n_bonds() const { return bonds_.size(); }
@@ -77,7 +83,12 @@ class PairBondTerm : public ForceTerm {
   Law law_;
 
  private:
+  double energy_range(const Positions& x, std::size_t b0, std::size_t b1) const;
+  void forces_range(const Positions& x, Positions& f, std::size_t b0, std::size_t b1) const;
+  void hessian_range(const Positions& x, Triplets& hessian, std::size_t b0, std::size_t b1) const;
+
   mutable std::vector<double> scratch_;
+  ElementGroups groups_;
 };
 
 } // namespace mesowall::dpd

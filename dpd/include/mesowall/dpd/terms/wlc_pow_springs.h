@@ -45,9 +45,10 @@ struct WlcPowLaw {
   std::optional<double> violation(std::size_t s, double l) const;
   std::string describe(std::size_t n_bad, std::size_t s, const std::array<int, 2>& pair,
                        double severity, double l) const;
-  /// The blocked, vectorised force loop (SSE2/AVX2 builds, simd.h) over the same law.
-  void add_forces(const std::array<int, 2>* springs, std::size_t n, const double* x,
-                  double* f) const;
+  /// The blocked, vectorised force loop (SSE2/AVX2 builds, simd.h) over the same law: springs
+  /// s0 .. s0 + n - 1.
+  void add_forces(const std::array<int, 2>* springs, std::size_t s0, std::size_t n,
+                  const double* x, double* f) const;
 };
 
 extern template class PairBondTerm<WlcPowLaw>;
