@@ -219,7 +219,7 @@ void ThicknessField::compute(const Positions& x, Eigen::VectorXd& hp, Eigen::Vec
     }
   };
   if (fibre_block_ == max_fibre_block)
-    parallel_chunks(n_b, 32 * max_fibre_block, fibre_blocks);
+    parallel_chunks(n_b, 8 * max_fibre_block, fibre_blocks);
   else
     fibre_blocks(0, n_b);
   for (int p : isolated_)

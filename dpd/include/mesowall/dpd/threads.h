@@ -30,6 +30,6 @@ void parallel_chunks(std::size_t n, std::size_t chunk,
 
 /// Elements per chunk of the per-element refresh loops (parallel_chunks): loops shorter than this
 /// run inline, as before.
-constexpr std::size_t refresh_chunk = 4096;
+constexpr std::size_t refresh_chunk = 1024;
 
 } // namespace mesowall::dpd
