@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -181,7 +183,9 @@ TEST(PeelCaseFiles, SmallCaseRunsEndToEnd) {
 // per-seed values of its "runs" array that follow it under the same key (until this was fixed
 // the last seed's value was reported).
 TEST(PeelCaseFiles, ReportUsesTheEnsembleMeanNotTheLastSeed) {
-  const fs::path out = fs::temp_directory_path() / "mesowall_test_peel_report";
+  // one folder per process: builds that run their tests side by side do not share it
+  const fs::path out = fs::temp_directory_path() /
+                       ("mesowall_test_peel_report_" + std::to_string(::getpid()));
   fs::remove_all(out);
   std::vector<PeelCase> cases;
   // ensemble means 0.7 (30 deg) > 0.6 (60 deg); the last seeds say the opposite (0.1 < 0.9)
