@@ -110,6 +110,7 @@ dpd::SceneConfig Case::to_scene_config() const {
     }
     s.load_path.push_back(step);
   }
+  s.edge_force_shares = {loading.x_edge_share, loading.y_edge_share};
   return s;
 }
 

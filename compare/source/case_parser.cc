@@ -78,6 +78,12 @@ void check_loading(Case& c, const ParameterFile& f) {
     throw f.error("loading/fixed pressure", "only used by the axial_force protocol");
   if (l.axial_stretch > 0.0 && l.protocol != Protocol::pressure)
     throw f.error("loading/axial stretch", "a prescribed stretch needs the pressure protocol");
+  for (const auto& [entry, share] : {std::pair{"loading/x edge force share", l.x_edge_share},
+                                     std::pair{"loading/y edge force share", l.y_edge_share}})
+    if (l.protocol != Protocol::edge_force && share != 1.0)
+      throw f.error(entry, "only used by the edge_force protocol (sheets)");
+  if (l.x_edge_share == 0.0 && l.y_edge_share == 0.0)
+    throw f.error("loading/x edge force share", "both edge force shares are 0: nothing is loaded");
   if (l.axial_stretch > 0.0 && (l.axial_stretch < 0.2 || l.axial_stretch > 5.0))
     throw f.error("loading/axial stretch", "out of range: must be between 0.2 and 5");
   if (l.closed_vessel_axial_force && !c.is_tube())

@@ -23,7 +23,8 @@ Table case_membrane_table(const Case& c, const continuum::MembraneLaw& law) {
   const auto loads = c.loads();
   if (!c.is_tube()) {
     const auto size = c.sheet_size();
-    t = continuum::sweep_sheet(law, size[0], size[1], H, loads);
+    t = continuum::sweep_sheet(law, size[0], size[1], H, loads, c.loading.x_edge_share,
+                               c.loading.y_edge_share);
   } else if (c.loading.protocol == Protocol::pressure) {
     t = continuum::sweep_tube_pressure(
         law, c.geometry.radius, H, loads,

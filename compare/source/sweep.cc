@@ -75,6 +75,7 @@ struct Draw {
   double lambda_z = 1.0; ///< fixed_stretch
   double target = 1.5;
   double kappa = 0.0; ///< GOH dispersion of every family
+  double x_share = 1.0, y_share = 1.0; ///< sheet: edge force shares (planar biaxial protocol)
 };
 
 std::string case_text(const Draw& d, const std::string& name, const std::string& protocol,
@@ -120,6 +121,9 @@ std::string case_text(const Draw& d, const std::string& name, const std::string&
   p << "  set protocol = " << protocol << "\n";
   p << "  set max load = " << num(max_load) << (protocol == "pressure" ? " kPa" : " mN") << "\n";
   p << "  set steps = 5\n";
+  if (!d.tube && (d.x_share != 1.0 || d.y_share != 1.0))
+    p << "  set x edge force share = " << num(d.x_share) << "\n  set y edge force share = "
+      << num(d.y_share) << "\n";
   if (d.axial_condition == "fixed_stretch")
     p << "  set axial stretch = " << num(d.lambda_z) << "\n";
   if (d.axial_condition == "axial_force")
@@ -200,6 +204,9 @@ SweepSample draw_one(Stream& rng, int index) {
   }
   // last draw of the case's stream, so that the draws above are those of the space without it
   d.kappa = rng.chance(0.25) ? rng.uniform(0.02, 0.25) : 0.0;
+  const int biaxial = rng.pick(3); // sheets: 1:1, 1:0.5, 0.5:1
+  if (!d.tube && biaxial > 0)
+    (biaxial == 1 ? d.y_share : d.x_share) = 0.5;
 
   SweepSample s;
   s.index = index;
@@ -231,7 +238,7 @@ SweepSample draw_one(Stream& rng, int index) {
   if (!d.tube) {
     protocol = "edge_force";
     max_load = size_load(d.mu0 * d.H * d.W, [&](double F) {
-      const auto st = continuum::solve_sheet(law, d.W, d.L, d.H, F);
+      const auto st = continuum::solve_sheet(law, d.W, d.L, d.H, F, nullptr, d.x_share, d.y_share);
       return limit(st.lambda_x, st.lambda_y);
     });
   } else if (d.axial_condition == "open") {
@@ -504,7 +511,7 @@ SweepCaseResult judge_case(const SweepSample& sample, const CaseRun& run, const 
 /// sweep.csv: one row per case (the draw, the outcome, the errors, the cost, the cause).
 void write_sweep_table(const SweepResult& result, const fs::path& file) {
   std::ofstream f(file);
-  f << "case,kind,matrix,layout,axial,alpha_deg,R_mm,H_mm,R_over_H,mu0_kPa,k1_kPa,k2,kappa,"
+  f << "case,kind,matrix,layout,axial,alpha_deg,R_mm,H_mm,R_over_H,mu0_kPa,k1_kPa,k2,kappa,x_share,y_share,"
        "max_load,load_unit,target_stretch,reference,status,err_1,err_2,status_4x,err_1_4x,"
        "err_2_4x,error_falls,fe_status,fe_err_od,fe_err_lz,n_particles,n_particles_4x,"
        "newton_iterations,newton_iterations_4x,cpu_dpd_s,cpu_dpd_4x_s,cpu_fe_s,cause\n";
@@ -519,7 +526,7 @@ void write_sweep_table(const SweepResult& result, const fs::path& file) {
       << cs.geometry.thickness << ','
       << (tube ? cs.geometry.radius / cs.geometry.thickness : nan_value) << ',' << cs.matrix.mu0
       << ',' << cs.fibres.diagonal.k1 << ',' << cs.fibres.diagonal.k2 << ',' << cs.fibres.kappa
-      << ','
+      << ',' << cs.loading.x_edge_share << ',' << cs.loading.y_edge_share << ','
       << cs.load_in_output_unit(cs.loads().back()) << ',' << cs.load_column() << ','
       << c.sample.target << ',' << c.reference << ',' << c.status << ',' << c.err[0] << ','
       << c.err[1] << ',' << c.status_fine << ',' << c.err_fine[0] << ',' << c.err_fine[1] << ','

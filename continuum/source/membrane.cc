@@ -173,13 +173,16 @@ TubeState solve_tube_stretch(const MembraneLaw& law, double R, double H, double 
 // ------------------------------------------------------------------------------ sheet
 
 SheetState solve_sheet(const MembraneLaw& law, double Lx, double Ly, double H, double F,
-                       const SheetState* guess) {
+                       const SheetState* guess, double x_share, double y_share) {
+  if (!(x_share >= 0.0) || !(y_share >= 0.0))
+    throw std::invalid_argument("solve_sheet: edge force shares must be >= 0");
+  const double Fx = x_share * F, Fy = y_share * F;
   check_geometry("solve_sheet", Lx, Ly, H);
   int n_eval = 0;
   double ly = guess ? guess->lambda_y : 1.0;
   bool warm = guess != nullptr;
   auto inner = [&](double lx) {
-    auto g = [&](double y) { return law.tensions(lx, y)(1) * Lx * lx - F; };
+    auto g = [&](double y) { return law.tensions(lx, y)(1) * Lx * lx - Fy; };
     std::ostringstream what;
     what << "membrane sheet, y balance (F = " << F << " mN, lambda_x = " << lx << ")";
     ly = solve_increasing(g, ly, what.str(), warm ? warm_options() : cold_options(), &n_eval);
@@ -188,7 +191,7 @@ SheetState solve_sheet(const MembraneLaw& law, double Lx, double Ly, double H, d
   };
   auto h = [&](double lx) {
     const double y = inner(lx);
-    return law.tensions(lx, y)(0) * Ly * y - F;
+    return law.tensions(lx, y)(0) * Ly * y - Fx;
   };
   std::ostringstream what;
   what << "membrane sheet, x balance (F = " << F << " mN)";
@@ -262,13 +265,13 @@ Table sweep_tube_axial_force(const MembraneLaw& law, double R, double H, double 
 }
 
 Table sweep_sheet(const MembraneLaw& law, double Lx, double Ly, double H,
-                  const std::vector<double>& forces) {
+                  const std::vector<double>& forces, double x_share, double y_share) {
   Table t;
   t.columns = {"F_mN", "lambda_x", "lambda_y", "thickness_mm"};
   SheetState last;
   bool have = false;
   for (double F : forces) {
-    const SheetState s = solve_sheet(law, Lx, Ly, H, F, have ? &last : nullptr);
+    const SheetState s = solve_sheet(law, Lx, Ly, H, F, have ? &last : nullptr, x_share, y_share);
     t.add_row({F, s.lambda_x, s.lambda_y, s.thickness});
     last = s;
     have = true;

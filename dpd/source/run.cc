@@ -524,15 +524,16 @@ void pin_rigid_modes(const Scene& scene, Constraints& c) {
 LoadApplier make_load_applier(const Scene& scene) {
   if (!is_tube(scene)) {
     EdgeForces* edges = dynamic_cast<EdgeForces*>(scene.find_term("edge_forces"));
-    return [edges](Scene& s, const LoadStep& load, const LoadStep&, Constraints& c) {
+    const auto shares = scene.config.edge_force_shares;
+    return [edges, shares](Scene& s, const LoadStep& load, const LoadStep&, Constraints& c) {
       c.resize(s.particles.size());
       pin_rigid_modes(s, c);
       if (edges) {
-        const double F = load.edge_force_mN;
-        edges->set_total_force(0, Eigen::Vector3d(-F, 0, 0));
-        edges->set_total_force(1, Eigen::Vector3d(F, 0, 0));
-        edges->set_total_force(2, Eigen::Vector3d(0, -F, 0));
-        edges->set_total_force(3, Eigen::Vector3d(0, F, 0));
+        const double Fx = shares[0] * load.edge_force_mN, Fy = shares[1] * load.edge_force_mN;
+        edges->set_total_force(0, Eigen::Vector3d(-Fx, 0, 0));
+        edges->set_total_force(1, Eigen::Vector3d(Fx, 0, 0));
+        edges->set_total_force(2, Eigen::Vector3d(0, -Fy, 0));
+        edges->set_total_force(3, Eigen::Vector3d(0, Fy, 0));
       } else if (load.edge_force_mN != 0.0) {
         throw std::runtime_error("run: edge force requested but the scene has no edge_forces term");
       }

@@ -49,7 +49,8 @@ TEST(Sweep, EqualSeedsDrawEqualCasesAndCaseKDoesNotDependOnN) {
 
 TEST(Sweep, DrawsStayInsideTheDocumentedParameterSpace) {
   const auto s = draw(80, 1);
-  int tubes = 0, sheets = 0, wlc = 0, four = 0, open = 0, fixed = 0, force = 0, dispersed = 0;
+  int tubes = 0, sheets = 0, wlc = 0, four = 0, open = 0, fixed = 0, force = 0, dispersed = 0,
+      unequal = 0;
   for (const auto& x : s) {
     const Case& c = x.c;
     EXPECT_GE(c.fibres.alpha_deg, 5.0);
@@ -63,6 +64,9 @@ TEST(Sweep, DrawsStayInsideTheDocumentedParameterSpace) {
     EXPECT_LE(c.fibres.diagonal.k2, 600.0 * (1 + 1e-5));
     EXPECT_GT(c.loads().back(), 0.0);
     dispersed += c.fibres.kappa > 0.0;
+    const double sx = c.loading.x_edge_share, sy = c.loading.y_edge_share;
+    EXPECT_TRUE((sx == 1.0 && sy == 1.0) || (!c.is_tube() && sx * sy == 0.5)) << x.name;
+    unequal += sx != sy;
     EXPECT_TRUE(c.fibres.kappa == 0.0 || (c.fibres.kappa >= 0.02 && c.fibres.kappa <= 0.25));
     if (c.is_tube()) {
       ++tubes;
@@ -87,6 +91,7 @@ TEST(Sweep, DrawsStayInsideTheDocumentedParameterSpace) {
   EXPECT_GT(wlc, 20);
   EXPECT_GT(four, 5);
   EXPECT_GT(dispersed, 5);
+  EXPECT_GT(unequal, 3);
   EXPECT_LT(dispersed, 40);
   EXPECT_GT(open, 5);
   EXPECT_GT(fixed, 5);

@@ -91,14 +91,19 @@ struct SheetErrors {
   double lambda_x = 0.0, lambda_y = 0.0;
 };
 
-SheetErrors errors_at(const char* text, int refinement) {
+SheetErrors errors_at(const char* text, int refinement, double x_share = 1.0,
+                      double y_share = 1.0) {
   Case c = parse_case_string(text);
   c.geometry.refinement = refinement;
+  c.loading.x_edge_share = x_share;
+  c.loading.y_edge_share = y_share;
   const ModelResult dpd = run_ok(c, Model::dpd), ref = run_ok(c, Model::membrane);
   EXPECT_EQ(dpd.table.rows.size(), ref.table.rows.size()) << c.name << ": a load step failed";
   const SheetErrors e{max_relative(dpd.table, ref.table, "lambda_x"),
                       max_relative(dpd.table, ref.table, "lambda_y")};
-  report(c.name + " refinement " + std::to_string(refinement), "membrane", dpd,
+  report(c.name + " refinement " + std::to_string(refinement) + ", shares " +
+             std::to_string(x_share) + ":" + std::to_string(y_share),
+         "membrane", dpd,
          {{"lambda_x", e.lambda_x}, {"lambda_y", e.lambda_y}});
   return e;
 }
@@ -135,4 +140,14 @@ TEST(VerifyDpdSheetUntuned, TwoFibreSheetOffTheLatticeSizeWithinOnePercentAndCon
   EXPECT_NEAR(size[1], matrix.row(1).maxCoeff() - matrix.row(1).minCoeff(), 1e-12);
   EXPECT_GT(size[1], 1.03 * c.geometry.length); // the case this test exists for
   check_converges(two_fibre_sheet);
+}
+
+// The planar biaxial protocols 1:0.5 and 0.5:1 (x_edge_share, y_edge_share) on the four-fibre
+// sheet: the DPD within 1 % of the membrane under the same unequal edge forces.
+TEST(VerifyDpdSheetUntuned, UnequalEdgeForceSharesWithinOnePercent) {
+  for (const auto& [sx, sy] : {std::pair{1.0, 0.5}, std::pair{0.5, 1.0}}) {
+    const SheetErrors e = errors_at(four_fibre_sheet, 0, sx, sy);
+    EXPECT_LE(e.lambda_x, 0.01) << sx << ":" << sy;
+    EXPECT_LE(e.lambda_y, 0.01) << sx << ":" << sy;
+  }
 }

@@ -67,6 +67,28 @@ TEST(MembraneSheet, EdgeBalancesHoldForTheFigure4Sheets) {
   EXPECT_GT(a30.lambda_x, a30.lambda_y);
 }
 
+// Unequal edge forces (the planar biaxial protocols 1:0.5 and 0.5:1, and uniaxial 1:0): both
+// balances hold with each edge pair's own force, and the neo-Hookean uniaxial closed form
+// (F = mu H L (lambda - lambda^-2), lambda_y = lambda^-1/2) is met.
+TEST(MembraneSheet, UnequalEdgeForceSharesBalanceEachEdgePair) {
+  const GohMembraneLaw law = sheet(40.0);
+  for (const auto& [sx, sy] : {std::pair{1.0, 0.5}, std::pair{0.5, 1.0}, std::pair{1.0, 0.0}}) {
+    const mesowall::Table t = sweep_sheet(law, L, L, H, {0.0, 20.0, 50.0, 100.0}, sx, sy);
+    for (const auto& row : t.rows) {
+      const Eigen::Vector2d T = law.tensions(row[1], row[2]);
+      EXPECT_NEAR(T(0) * L * row[2], sx * row[0], 1e-10 * (1.0 + row[0])) << sx << ":" << sy;
+      EXPECT_NEAR(T(1) * L * row[1], sy * row[0], 1e-10 * (1.0 + row[0])) << sx << ":" << sy;
+    }
+  }
+  const GohMembraneLaw nh = sheet(30.0, 0.0);
+  for (double l : {1.1, 1.5}) {
+    const double F = mu * H * L * (l - 1.0 / (l * l));
+    const SheetState s = solve_sheet(nh, L, L, H, F, nullptr, 1.0, 0.0);
+    EXPECT_NEAR(s.lambda_x, l, 1e-10);
+    EXPECT_NEAR(s.lambda_y, 1.0 / std::sqrt(l), 1e-10);
+  }
+}
+
 TEST(MembraneSheet, RectangularSheetScalesWithEdgeLengths) {
   // A 10 × 20 sheet with forces (F per edge) is the same state as a 10 × 10 sheet only if the
   // tensions match: σxx h = F/(Ly λy), σyy h = F/(Lx λx). Check against the law directly.

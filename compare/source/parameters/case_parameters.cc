@@ -193,6 +193,11 @@ void entries_of(Entries& e, LoadingConfig& l) {
             "steps ramping the held stretch or pressure before the protocol (not reported)");
   e.boolean("closed vessel axial force", l.closed_vessel_axial_force, "false",
             "report axial_force_mN = f_open - pi r_in^2 P (docs/conventions.md)");
+  e.quantity("x edge force share", l.x_edge_share, QuantityPattern(Dim::none, 0, inf), "1",
+             "edge_force protocol: total force on each x edge (x = 0, W) = share x load");
+  e.quantity("y edge force share", l.y_edge_share, QuantityPattern(Dim::none, 0, inf), "1",
+             "edge_force protocol: total force on each y edge = share x load (1:0.5, 0.5:1: the "
+             "protocols of planar biaxial testing)");
 }
 
 void entries_of(Entries& e, ComparisonConfig& c) {

@@ -68,6 +68,8 @@ fe::FeSheetProblem sheet_problem(const Case& c) {
   p.Ly = size[1];
   p.H = c.geometry.thickness;
   p.forces_mN = c.loads();
+  p.x_share = c.loading.x_edge_share;
+  p.y_share = c.loading.y_edge_share;
   p.n_cells = c.continuum.fe_n_axial_cells * (1 << c.continuum.fe_refinement);
   p.options = solver_options(c);
   return p;

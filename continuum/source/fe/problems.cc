@@ -341,8 +341,8 @@ FeRun solve_sheet(const FeSheetProblem& pb, MPI_Comm comm) {
   detail::SolidBoundary bc;
   bc.zero_component = {{0, 0u}, {2, 1u}, {4, 2u}};
   Tensor<1, 3> tx, ty;
-  tx[0] = 1.0 / (pb.Ly * pb.H); // traction per unit edge force F (reference)
-  ty[1] = 1.0 / (pb.Lx * pb.H);
+  tx[0] = pb.x_share / (pb.Ly * pb.H); // traction per unit edge force F (reference)
+  ty[1] = pb.y_share / (pb.Lx * pb.H);
   bc.traction = {{1, tx}, {3, ty}};
   const double floor = 1e-13 * pb.material.mu * pb.Lx * pb.H;
   Solid solid(comm, tria, pb.material, cartesian_fibres(pb.material), bc, pb.options, floor);

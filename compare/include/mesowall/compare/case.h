@@ -55,6 +55,8 @@ struct LoadingConfig {
   double axial_stretch{};           ///< > 0: prescribed λz during the pressure ramp; 0: open ends
   int n_preload_steps{};            ///< steps ramping λz or the fixed pressure (not reported)
   bool closed_vessel_axial_force{}; ///< report f = f_open − π r_in² P
+  double x_edge_share{};            ///< edge_force: force on each x edge = share × load
+  double y_edge_share{};            ///< edge_force: force on each y edge = share × load
 };
 
 /// Acceptance tolerances of the comparison (subsection "comparison").

@@ -105,10 +105,11 @@ TubeState solve_tube_force(const MembraneLaw& law, double R, double H, double f_
 TubeState solve_tube_wall_force(const MembraneLaw& law, double R, double H, double N, double P,
                                 const TubeState* guess = nullptr);
 
-/// Sheet Lx × Ly (x width, y length) of reference thickness H with total force F on each edge:
-/// σxx h L_y λ_y = F, σyy h L_x λ_x = F.
+/// Sheet Lx × Ly (x width, y length) of reference thickness H with total force x_share F on each
+/// x edge and y_share F on each y edge: σxx h L_y λ_y = x_share F, σyy h L_x λ_x = y_share F.
 SheetState solve_sheet(const MembraneLaw& law, double Lx, double Ly, double H, double F,
-                       const SheetState* guess = nullptr);
+                       const SheetState* guess = nullptr, double x_share = 1.0,
+                       double y_share = 1.0);
 
 /// Column names of the tube tables (conventions §6), after the load column.
 std::vector<std::string> tube_table_columns(const std::string& load_column);
@@ -132,6 +133,6 @@ Table sweep_tube_axial_force(const MembraneLaw& law, double R, double H, double 
 
 /// Sheet force sweep. Columns: F_mN, lambda_x, lambda_y, thickness_mm.
 Table sweep_sheet(const MembraneLaw& law, double Lx, double Ly, double H,
-                  const std::vector<double>& forces);
+                  const std::vector<double>& forces, double x_share = 1.0, double y_share = 1.0);
 
 } // namespace mesowall::continuum

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <array>
 #include <limits>
 #include <string>
 #include <vector>
@@ -109,6 +110,10 @@ struct SceneConfig {
   FibreConfig fibres;
   SolverConfig solver;
   std::vector<LoadStep> load_path; ///< equilibrium is computed at each step in order
+  /// Sheet: the total force on each x edge (x = 0, W) is edge_force_shares[0] x the step's
+  /// edge_force_mN, on each y edge edge_force_shares[1] x it (planar biaxial protocols 1:1,
+  /// 1:0.5, 0.5:1); equal shares on the particles of an edge either way.
+  std::array<double, 2> edge_force_shares{1.0, 1.0};
 };
 
 } // namespace mesowall::dpd

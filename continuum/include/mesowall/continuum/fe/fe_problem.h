@@ -70,13 +70,14 @@ struct FeTubeProblem {
   FeSolverOptions options;
 };
 
-/// Planar sheet Lx × Ly × H (reference), equal total edge forces F on both edge pairs (dead
-/// loads, uniform reference traction F/(L H)), free faces. Modelled as one eighth (symmetry
+/// Planar sheet Lx × Ly × H (reference), total edge forces x_share F on the x edges and y_share F
+/// on the y edges (dead loads, uniform reference traction share F/(L H)), free faces. Modelled as one eighth (symmetry
 /// planes x = 0, y = 0, z = 0): n_cells × n_cells × 1 cells.
 struct FeSheetProblem {
   GohParameters material; ///< fibre a0 Cartesian (x, y, z)
   double Lx = 10.0, Ly = 10.0, H = 0.5;
   std::vector<double> forces_mN; ///< output loads F (total force on one edge), mN
+  double x_share = 1.0, y_share = 1.0; ///< force on each x / y edge = share x F
   int n_cells = 2;
   FeSolverOptions options;
 };
