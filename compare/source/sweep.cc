@@ -443,6 +443,8 @@ void judge_dpd(const ModelResult* d, const ModelResult* ref, const std::string (
                int& iterations, double (&err)[2], std::vector<double> (&at)[2]) {
   status = classify(d);
   cause = d && !d->ok() ? d->message : (d ? "" : "DPD not run");
+  if (d && d->ok() && !d->warning.empty())
+    cause = "warning: " + d->warning;
   if (d) {
     cpu = d->cpu_seconds;
     n_particles = d->n_particles;
@@ -630,7 +632,7 @@ std::string sweep_report(const SweepResult& r, const SweepGoals& g) {
   for (const auto& c : r.cases) {
     const bool bad = c.status != "converged" ||
                      (r.options.refine && c.status_fine != "converged") || !c.error_falls ||
-                     (c.fe_status != "" && c.fe_status != "ok");
+                     (c.fe_status != "" && c.fe_status != "ok") || !c.cause.empty();
     if (!bad)
       continue;
     if (!any)

@@ -5,6 +5,7 @@
 #include <mesowall/dpd/solvers/equilibrium.h>
 #include <mesowall/dpd/solvers/residual.h>
 #include <mesowall/dpd/terms/edge_forces.h>
+#include <mesowall/dpd/terms/fibre_matrix_binding.h>
 #include <mesowall/dpd/terms/luminal_pressure.h>
 
 #include <algorithm>
@@ -270,6 +271,7 @@ class QuasiStaticRun {
       sregions_ = std::make_unique<SheetRegions>(sheet_regions(scene_.mesh));
     }
     has_edges_ = scene_.find_term("edge_forces") != nullptr;
+    binding_ = dynamic_cast<const FibreMatrixBinding*>(scene_.find_term("fibre_matrix_binding"));
     force_tol_scale_ = std::max(scene_.force_unit, 1e-12);
   }
 
@@ -395,6 +397,9 @@ class QuasiStaticRun {
     run_.iterations_per_step.push_back(s.out.iterations);
     run_.cuts_per_step.push_back(s.out.n_cuts);
     run_.matching_per_step.push_back(s.n_match);
+    if (binding_)
+      run_.max_binding_slip =
+          std::max(run_.max_binding_slip, binding_->max_distance(scene_.particles.x));
     std::vector<double> row = tube_ ? tube_row(s) : sheet_row(s);
     row.push_back(s.out.iterations);
     row.push_back(s.out.report.residual);
@@ -454,6 +459,7 @@ class QuasiStaticRun {
   std::unique_ptr<SheetRegions> sregions_;
   const std::vector<int>* zmax_ = nullptr;
   bool has_edges_ = false;
+  const FibreMatrixBinding* binding_ = nullptr;
   double z_cut_ = 0.0;
   double force_tol_scale_ = 1.0;
   double stretch_ratio_ = 1.0; // end-to-end stretch / middle-third stretch of the last step

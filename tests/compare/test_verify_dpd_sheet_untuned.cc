@@ -11,6 +11,7 @@
 
 #include "verify_support.h"
 
+#include "mesowall/compare/pipeline/case_run.h"
 #include "mesowall/dpd/scene.h"
 
 #include <string>
@@ -150,4 +151,48 @@ TEST(VerifyDpdSheetUntuned, UnequalEdgeForceSharesWithinOnePercent) {
     EXPECT_LE(e.lambda_x, 0.01) << sx << ":" << sy;
     EXPECT_LE(e.lambda_y, 0.01) << sx << ":" << sy;
   }
+}
+
+// A case can converge and still not be the homogenised wall: the stiff sweep sheet 0006 (wlc_pow,
+// k1 = 735 mu0, k2 = 303, 620 N at 1:0.5, at its fibre limit) reaches its last load with the
+// fibres slid by ~1 mm against the matrix (the default k_mf = 1e4 mu0 H is soft for those fibre
+// forces) and is 26 % off its Cauchy-Born membrane; the run says so. The untuned four-fibre sheet
+// above (0.05 % off) slides by 0.7 % of the edge and is not flagged.
+TEST(VerifyDpdSheetUntuned, BindingSlipIsReportedWhereTheFibresDoNotFollowTheMatrix) {
+  const Case stiff = parse_case_string(R"(
+set name = sweep_0006
+subsection geometry
+  set kind = sheet
+  set length = 10 mm
+  set width = 10 mm
+  set thickness = 0.203205 mm
+end
+subsection material
+  set mu0 = 7.97904 kPa
+  set alpha = 46.7089 deg
+  subsection diagonal fibres
+    set k1 = 5867.23 kPa
+    set k2 = 303.482
+  end
+end
+subsection dpd
+  set matrix model = wlc_pow
+  set l0 = 0.5 mm
+end
+subsection loading
+  set protocol = edge_force
+  set max load = 620462 mN
+  set steps = 5
+  set y edge force share = 0.5
+end
+)");
+  const ModelResult bad = run_model(stiff, Model::dpd);
+  ASSERT_TRUE(bad.ok()) << bad.message;
+  EXPECT_GT(bad.binding_slip_ratio, 1.0);
+  EXPECT_NE(bad.warning.find("k_mf"), std::string::npos) << bad.warning;
+  EXPECT_NE(progress_line(stiff, bad).find("warning"), std::string::npos);
+  const ModelResult good = run_model(parse_case_string(four_fibre_sheet), Model::dpd);
+  ASSERT_TRUE(good.ok()) << good.message;
+  EXPECT_LT(good.binding_slip_ratio, 0.5 * binding_slip_warning_ratio);
+  EXPECT_TRUE(good.warning.empty()) << good.warning;
 }

@@ -50,6 +50,8 @@ std::string progress_line(const Case& c, const ModelResult& r) {
     o << "  (reused: same inputs as " << r.reused_from << ")";
   if (!r.message.empty() && !r.ok())
     o << "  (" << r.message.substr(0, 160) << ")";
+  if (!r.warning.empty())
+    o << "  (warning: " << r.warning << ")";
   return o.str();
 }
 

@@ -6,6 +6,9 @@
 #include "mesowall/compare/pipeline/output_contract.h"
 #include "mesowall/dpd/run.h"
 
+#include <cmath>
+#include <sstream>
+
 namespace mesowall::compare::adapters {
 
 namespace {
@@ -46,6 +49,15 @@ ModelResult dpd(const Case& c, const std::string& vtk_directory) {
     r.iterations.push_back(run.iterations_per_step[i]);
   r.table = to_output_contract(c, r.model, reported_rows(c, run.table));
   r.n_steps = static_cast<int>(r.table.rows.size());
+  r.binding_slip = run.max_binding_slip;
+  r.binding_slip_ratio = run.max_binding_slip / (c.geometry.l0 / std::ldexp(1.0, c.geometry.refinement));
+  if (r.binding_slip_ratio > binding_slip_warning_ratio) {
+    std::ostringstream w;
+    w << "the fibres slide against the matrix by up to " << r.binding_slip << " mm ("
+      << 100.0 * r.binding_slip_ratio << " % of the lattice edge): the binding k_mf is soft for "
+      << "these fibre forces, so the DPD is not the homogenised wall; raise dpd/k_mf";
+    r.warning = w.str();
+  }
   if (!run.completed) {
     r.status = "failed";
     r.message =

@@ -47,6 +47,12 @@ Json model_entry(const ModelResult& r) {
   if (r.n_quadrature_points)
     j["n_quadrature_points"] = r.n_quadrature_points;
   j["n_steps"] = r.n_steps;
+  if (r.model == Model::dpd) {
+    j["binding_slip_mm"] = number(r.binding_slip);
+    j["binding_slip_over_edge"] = number(r.binding_slip_ratio);
+  }
+  if (!r.warning.empty())
+    j["warning"] = r.warning;
   if (!r.iterations.empty()) {
     long total = 0;
     for (int k : r.iterations)

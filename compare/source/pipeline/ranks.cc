@@ -92,6 +92,9 @@ void put_result(Writer& w, const ModelResult& r) {
   w.put(r.n_quadrature_points);
   w.put(r.n_steps);
   w.put(r.iterations);
+  w.put(r.binding_slip);
+  w.put(r.binding_slip_ratio);
+  w.put(r.warning);
   w.put(r.reused_from);
 }
 
@@ -112,6 +115,9 @@ ModelResult get_result(Reader& in) {
   in.get(r.n_quadrature_points);
   in.get(r.n_steps);
   in.get(r.iterations);
+  in.get(r.binding_slip);
+  in.get(r.binding_slip_ratio);
+  in.get(r.warning);
   in.get(r.reused_from);
   return r;
 }

@@ -50,6 +50,10 @@ struct DpdRun {
   std::vector<int> matching_per_step;   ///< end-load corrections (match_middle_section)
   std::string method;                   ///< "newton" or "fire"
   std::string terms;                    ///< term list
+  /// Largest fibre-matrix binding distance (mm) over the converged steps, the slip of the fibre
+  /// particles against the matrix their bindings tie them to (0 without bindings). Small against
+  /// the lattice edge when the binding does what it stands for (the fibres follow the matrix).
+  double max_binding_slip = 0.0;
   bool completed = false;               ///< every load step converged
   std::string failure;                  ///< message of the failed step (completed == false)
 };

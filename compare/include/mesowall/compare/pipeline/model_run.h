@@ -32,11 +32,23 @@ struct ModelResult {
   int n_quadrature_points = 0; ///< thick wall
   int n_steps = 0;             ///< reported load steps
   std::vector<int> iterations; ///< per reported step: solver / Newton iterations (if known)
+  /// DPD: largest fibre-matrix binding slip over the run (mm; 0 without fibres), and its ratio to
+  /// the lattice edge l0 / 2^refinement.
+  double binding_slip = 0.0, binding_slip_ratio = 0.0;
+  /// A result that is suspect although the run converged (empty: none), e.g. the binding slip.
+  std::string warning;
   /// run_cases(): the result is that of this (earlier) case, whose inputs were equal; the
   /// wall time is that run's (summary.json reports 0 for this case).
   std::string reused_from;
   bool ok() const { return status == "ok"; }
 };
+
+/// The DPD result is flagged (ModelResult::warning) when its binding slip exceeds this fraction of
+/// the lattice edge: the fibre particles then do not follow the matrix as the homogenised wall's
+/// fibres do. On the sweep's cases the stretch errors were about a tenth of the slip ratio (slip
+/// 0.7 % of the edge: 0.05 %; 17 %: 1.8 %; 240 %: 26 %); the shipped cases slide by <= 0.14 %
+/// (docs/dpd-engine.md "Binding slip").
+constexpr double binding_slip_warning_ratio = 0.05;
 
 /// Options of run_model(), run_case() and run_cases().
 struct RunOptions {
