@@ -74,7 +74,7 @@ struct Draw {
   std::string axial_condition = "open";
   double lambda_z = 1.0; ///< fixed_stretch
   double target = 1.5;
-  double kappa = 0.0; ///< GOH dispersion of every family
+  double kappa = 0.0;                  ///< GOH dispersion of every family
   double x_share = 1.0, y_share = 1.0; ///< sheet: edge force shares (planar biaxial protocol)
 };
 
@@ -122,8 +122,8 @@ std::string case_text(const Draw& d, const std::string& name, const std::string&
   p << "  set max load = " << num(max_load) << (protocol == "pressure" ? " kPa" : " mN") << "\n";
   p << "  set steps = 5\n";
   if (!d.tube && (d.x_share != 1.0 || d.y_share != 1.0))
-    p << "  set x edge force share = " << num(d.x_share) << "\n  set y edge force share = "
-      << num(d.y_share) << "\n";
+    p << "  set x edge force share = " << num(d.x_share)
+      << "\n  set y edge force share = " << num(d.y_share) << "\n";
   if (d.axial_condition == "fixed_stretch")
     p << "  set axial stretch = " << num(d.lambda_z) << "\n";
   if (d.axial_condition == "axial_force")
@@ -513,7 +513,8 @@ SweepCaseResult judge_case(const SweepSample& sample, const CaseRun& run, const 
 /// sweep.csv: one row per case (the draw, the outcome, the errors, the cost, the cause).
 void write_sweep_table(const SweepResult& result, const fs::path& file) {
   std::ofstream f(file);
-  f << "case,kind,matrix,layout,axial,alpha_deg,R_mm,H_mm,R_over_H,mu0_kPa,k1_kPa,k2,kappa,x_share,y_share,"
+  f << "case,kind,matrix,layout,axial,alpha_deg,R_mm,H_mm,R_over_H,mu0_kPa,k1_kPa,k2,kappa,x_share,"
+       "y_share,"
        "max_load,load_unit,target_stretch,reference,status,err_1,err_2,status_4x,err_1_4x,"
        "err_2_4x,error_falls,fe_status,fe_err_od,fe_err_lz,n_particles,n_particles_4x,"
        "newton_iterations,newton_iterations_4x,cpu_dpd_s,cpu_dpd_4x_s,cpu_fe_s,cause\n";

@@ -33,8 +33,8 @@ void set_locked(int n) {
     n = threads_from_environment();
   control.reset();
   if (n > 0)
-    control = std::make_unique<tbb::global_control>(
-        tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(n));
+    control = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                                    static_cast<std::size_t>(n));
   initialized = true;
 }
 
@@ -76,9 +76,8 @@ void parallel_chunks(std::size_t n, std::size_t chunk,
     body(0, n);
     return;
   }
-  parallel_for_each((n + chunk - 1) / chunk, [&](std::size_t k) {
-    body(k * chunk, std::min(n, (k + 1) * chunk));
-  });
+  parallel_for_each((n + chunk - 1) / chunk,
+                    [&](std::size_t k) { body(k * chunk, std::min(n, (k + 1) * chunk)); });
 }
 
 } // namespace mesowall::dpd

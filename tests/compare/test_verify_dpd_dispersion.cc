@@ -4,7 +4,8 @@
 /// of the GOH membrane (neo_hookean) and of its Cauchy-Born membrane (wlc_pow), and a four-fibre
 /// sheet at kappa = 0.2 within 1 % of the membrane. Dispersion changes the answer a lot here (the
 /// tube membrane at 20 kPa: lambda_theta 1.64, lambda_z 0.51 at kappa = 0.1 against 1.96, 0.32 at
-/// kappa = 0), so a model that ignored it could not pass. 4x the particles: test_long_verify_dpd.cc. About 8 s CPU.
+/// kappa = 0), so a model that ignored it could not pass. 4x the particles:
+/// test_long_verify_dpd.cc. About 8 s CPU.
 
 #include "verify_support.h"
 

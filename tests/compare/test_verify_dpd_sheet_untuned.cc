@@ -104,8 +104,7 @@ SheetErrors errors_at(const char* text, int refinement, double x_share = 1.0,
                       max_relative(dpd.table, ref.table, "lambda_y")};
   report(c.name + " refinement " + std::to_string(refinement) + ", shares " +
              std::to_string(x_share) + ":" + std::to_string(y_share),
-         "membrane", dpd,
-         {{"lambda_x", e.lambda_x}, {"lambda_y", e.lambda_y}});
+         "membrane", dpd, {{"lambda_x", e.lambda_x}, {"lambda_y", e.lambda_y}});
   return e;
 }
 

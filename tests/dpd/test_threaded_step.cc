@@ -149,10 +149,18 @@ void check_scene(bool tube, Model model) {
   EXPECT_LE((j1 - j0).norm(), 1e-12 * j0.norm());
 }
 
-TEST(ThreadedStep, SheetWlcPowBitwiseAcrossThreads) { check_scene(false, Model::wlc_pow); }
-TEST(ThreadedStep, SheetNeoHookeanBitwiseAcrossThreads) { check_scene(false, Model::neo_hookean); }
-TEST(ThreadedStep, TubeWlcPowBitwiseAcrossThreads) { check_scene(true, Model::wlc_pow); }
-TEST(ThreadedStep, TubeNeoHookeanBitwiseAcrossThreads) { check_scene(true, Model::neo_hookean); }
+TEST(ThreadedStep, SheetWlcPowBitwiseAcrossThreads) {
+  check_scene(false, Model::wlc_pow);
+}
+TEST(ThreadedStep, SheetNeoHookeanBitwiseAcrossThreads) {
+  check_scene(false, Model::neo_hookean);
+}
+TEST(ThreadedStep, TubeWlcPowBitwiseAcrossThreads) {
+  check_scene(true, Model::wlc_pow);
+}
+TEST(ThreadedStep, TubeNeoHookeanBitwiseAcrossThreads) {
+  check_scene(true, Model::neo_hookean);
+}
 
 /// Positions after a short velocity-Verlet run (coefficients refreshed every step) on n threads.
 Positions verlet_run(bool tube, int n) {

@@ -34,7 +34,6 @@ std::string fmt_seconds(double s) {
   return o.str();
 }
 
-
 } // namespace
 
 std::string progress_line(const Case& c, const ModelResult& r) {

@@ -23,7 +23,8 @@ namespace {
 /// Appends plain values to a byte string.
 class Writer {
  public:
-  template <class T> void put(const T& v) {
+  template <class T>
+  void put(const T& v) {
     static_assert(std::is_trivially_copyable_v<T>);
     bytes_.append(reinterpret_cast<const char*>(&v), sizeof v);
   }
@@ -31,7 +32,8 @@ class Writer {
     put(static_cast<std::uint64_t>(s.size()));
     bytes_ += s;
   }
-  template <class T> void put(const std::vector<T>& v) {
+  template <class T>
+  void put(const std::vector<T>& v) {
     put(static_cast<std::uint64_t>(v.size()));
     for (const auto& x : v)
       put(x);
@@ -45,8 +47,10 @@ class Writer {
 /// Reads what a Writer wrote, in the same order.
 class Reader {
  public:
-  explicit Reader(const std::string& bytes) : bytes_(bytes) {}
-  template <class T> void get(T& v) {
+  explicit Reader(const std::string& bytes)
+      : bytes_(bytes) {}
+  template <class T>
+  void get(T& v) {
     static_assert(std::is_trivially_copyable_v<T>);
     std::memcpy(&v, take(sizeof v), sizeof v);
   }
@@ -54,7 +58,8 @@ class Reader {
     const std::size_t n = count();
     s.assign(take(n), n);
   }
-  template <class T> void get(std::vector<T>& v) {
+  template <class T>
+  void get(std::vector<T>& v) {
     v.resize(count());
     for (auto& x : v)
       get(x);
@@ -138,12 +143,12 @@ std::vector<std::string> gather_on_all(const std::string& mine) {
   std::vector<int> counts(lengths.begin(), lengths.end()), offsets(counts.size(), 0);
   std::partial_sum(counts.begin(), counts.end() - 1, offsets.begin() + 1);
   std::string all(static_cast<std::size_t>(offsets.back() + counts.back()), '\0');
-  MPI_Allgatherv(mine.data(), counts[static_cast<std::size_t>(world_rank())], MPI_CHAR,
-                 all.data(), counts.data(), offsets.data(), MPI_CHAR, MPI_COMM_WORLD);
+  MPI_Allgatherv(mine.data(), counts[static_cast<std::size_t>(world_rank())], MPI_CHAR, all.data(),
+                 counts.data(), offsets.data(), MPI_CHAR, MPI_COMM_WORLD);
   std::vector<std::string> out;
   for (std::size_t r = 0; r < counts.size(); ++r)
-    out.push_back(all.substr(static_cast<std::size_t>(offsets[r]),
-                             static_cast<std::size_t>(counts[r])));
+    out.push_back(
+        all.substr(static_cast<std::size_t>(offsets[r]), static_cast<std::size_t>(counts[r])));
   return out;
 }
 
@@ -194,8 +199,7 @@ RankBatch rank_batch(const std::vector<Case>& cases, const RunOptions& options) 
 }
 
 /// This rank's runs (with their places in the batch) and its error (empty: none), encoded.
-std::string run_rank_batch(const RankBatch& b,
-                           const std::function<void(const CaseRun&)>& on_case) {
+std::string run_rank_batch(const RankBatch& b, const std::function<void(const CaseRun&)>& on_case) {
   Writer w;
   std::string error;
   std::vector<CaseRun> runs;

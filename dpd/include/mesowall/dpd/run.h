@@ -54,8 +54,8 @@ struct DpdRun {
   /// particles against the matrix their bindings tie them to (0 without bindings). Small against
   /// the lattice edge when the binding does what it stands for (the fibres follow the matrix).
   double max_binding_slip = 0.0;
-  bool completed = false;               ///< every load step converged
-  std::string failure;                  ///< message of the failed step (completed == false)
+  bool completed = false; ///< every load step converged
+  std::string failure;    ///< message of the failed step (completed == false)
 };
 
 /// The rigid-body pins and planar constraint of a scene (no prescribed stretch): sheet: all z,

@@ -63,11 +63,11 @@ class DispersedFibreSprings : public ForceTerm {
  private:
   static constexpr int max_particles = 8;
   struct Element {
-    int n = 0;                         ///< distinct particles of the element
-    int p[max_particles];              ///< particles; p[0], p[1] the fibre ends
-    int tri[2][3];                     ///< local indices of the two triangles' vertices
-    double c[2][3];                    ///< c_k of each triangle (edge opposite vertex k)
-    double a0[2];                      ///< reference areas
+    int n = 0;            ///< distinct particles of the element
+    int p[max_particles]; ///< particles; p[0], p[1] the fibre ends
+    int tri[2][3];        ///< local indices of the two triangles' vertices
+    double c[2][3];       ///< c_k of each triangle (edge opposite vertex k)
+    double a0[2];         ///< reference areas
     double inv_l0_sq, v0k1, k2;
     int family;
   };
