@@ -125,4 +125,42 @@ double tube_fibre_side(double radius, double alpha, double requested, int* n_aro
   return c / best;
 }
 
+void cut_lattice(FibreLattice& lat, std::vector<bool>& keep, const std::function<bool(int)>& beyond,
+                 const std::function<bool(int)>& on_boundary,
+                 const std::function<Eigen::Vector2d(int in, int out)>& crossing) {
+  const int n0 = lat.size();
+  std::vector<char> out_of(static_cast<std::size_t>(n0));
+  for (int v = 0; v < n0; ++v) {
+    out_of[static_cast<std::size_t>(v)] = beyond(v);
+    if (out_of[static_cast<std::size_t>(v)])
+      keep[static_cast<std::size_t>(v)] = false;
+  }
+  for (auto& fam : lat.families) {
+    std::vector<Bond> bonds;
+    std::vector<double> d_f0;
+    for (std::size_t b = 0; b < fam.bonds.size(); ++b) {
+      int a = fam.bonds[b][0], c = fam.bonds[b][1];
+      const bool out_a = out_of[static_cast<std::size_t>(a)],
+                 out_c = out_of[static_cast<std::size_t>(c)];
+      if (out_a && out_c)
+        continue;
+      if (out_a || out_c) {
+        const int in = out_a ? c : a, out = out_a ? a : c;
+        if (on_boundary(in))
+          continue;
+        const Eigen::Vector2d q = crossing(in, out);
+        const int v = lat.size();
+        lat.uv.push_back(q);
+        lat.row.push_back(lat.row[static_cast<std::size_t>(out)]);
+        keep.push_back(true);
+        (out_a ? a : c) = v;
+      }
+      bonds.push_back({a, c});
+      d_f0.push_back(fam.d_f0[b]);
+    }
+    fam.bonds = std::move(bonds);
+    fam.d_f0 = std::move(d_f0);
+  }
+}
+
 } // namespace mesowall::dpd::mesh

@@ -22,55 +22,24 @@ void check_geometry(const GeometryConfig& g) {
                              std::to_string(g.refinement));
 }
 
-/// FibreConfig::EndRows::cut on a sheet: `lat` reaches beyond the side edges x = 0 and x = W.
-/// Every bond from a vertex inside the sheet to one beyond a side edge ends instead at a new
-/// vertex where it crosses that edge (same direction and d_f0, shorter rest length, as the tube's
-/// end-plane cut); bonds outside the sheet, and bonds from a vertex on an edge outwards, are
-/// dropped, and the vertices beyond the edges are not kept. So every fibre that reaches a side
-/// edge ends on it and takes its share of the edge force there, not through a fibre-free strip
-/// of matrix.
+/// FibreConfig::EndRows::cut on a sheet: `lat` reaches beyond the side edges x = 0 and x = W and
+/// is cut back to them (cut_lattice), so every fibre that reaches a side edge ends on it and takes
+/// its share of the edge force there, not through a fibre-free strip of matrix.
 void cut_at_side_edges(FibreLattice& lat, std::vector<bool>& keep, double width, double tol) {
-  const auto beyond = [&](int v) {
-    const double u = lat.uv[static_cast<std::size_t>(v)].x();
-    return u < -tol || u > width + tol;
-  };
+  const auto u = [&](int v) { return lat.uv[static_cast<std::size_t>(v)].x(); };
+  const auto beyond = [&](int v) { return u(v) < -tol || u(v) > width + tol; };
   const auto on_edge = [&](int v) {
-    const double u = lat.uv[static_cast<std::size_t>(v)].x();
-    return std::abs(u) <= tol || std::abs(u - width) <= tol;
+    return std::abs(u(v)) <= tol || std::abs(u(v) - width) <= tol;
   };
-  const int n0 = lat.size();
-  for (int v = 0; v < n0; ++v)
-    if (beyond(v))
-      keep[static_cast<std::size_t>(v)] = false;
-  for (auto& fam : lat.families) {
-    std::vector<Bond> bonds;
-    std::vector<double> d_f0;
-    for (std::size_t b = 0; b < fam.bonds.size(); ++b) {
-      int a = fam.bonds[b][0], c = fam.bonds[b][1];
-      const bool out_a = beyond(a), out_c = beyond(c);
-      if (out_a && out_c)
-        continue;
-      if (out_a || out_c) {
-        const int in = out_a ? c : a, out = out_a ? a : c;
-        if (on_edge(in))
-          continue;
-        const Eigen::Vector2d pa = lat.uv[static_cast<std::size_t>(in)];
-        const Eigen::Vector2d d = lat.uv[static_cast<std::size_t>(out)] - pa;
-        const double edge = lat.uv[static_cast<std::size_t>(out)].x() < 0.0 ? 0.0 : width;
-        Eigen::Vector2d q = pa + d * ((edge - pa.x()) / d.x());
-        q.x() = edge;
-        const int v = lat.size();
-        lat.uv.push_back(q);
-        lat.row.push_back(lat.row[static_cast<std::size_t>(out)]);
-        keep.push_back(true);
-        (out_a ? a : c) = v;
-      }
-      bonds.push_back({a, c});
-      d_f0.push_back(fam.d_f0[b]);
-    }
-    fam.bonds = std::move(bonds);
-    fam.d_f0 = std::move(d_f0);
-  }
+  const auto crossing = [&](int in, int out) {
+    const Eigen::Vector2d pa = lat.uv[static_cast<std::size_t>(in)];
+    const Eigen::Vector2d d = lat.uv[static_cast<std::size_t>(out)] - pa;
+    const double edge = u(out) < 0.0 ? 0.0 : width;
+    Eigen::Vector2d q = pa + d * ((edge - pa.x()) / d.x());
+    q.x() = edge;
+    return q;
+  };
+  cut_lattice(lat, keep, beyond, on_edge, crossing);
 }
 
 } // namespace

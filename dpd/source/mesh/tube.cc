@@ -22,52 +22,28 @@ void check_geometry(const GeometryConfig& g) {
                              std::to_string(g.refinement));
 }
 
-/// EndRows::cut: `lat` has one row beyond each end plane (rows 0 and n - 1). Every bond from an
-/// inner vertex to such a row ends instead at a new vertex where it crosses the end plane (same
-/// direction and d_f0, shorter rest length: the fibre spring's force depends only on the stretch,
-/// its volume d_f0 l0 h0 on its length); bonds between two outer vertices are dropped and the
-/// outer vertices are not kept.
+/// EndRows::cut: `lat` has one row beyond each end plane (rows 0 and n - 1), cut back to the end
+/// planes z = 0, L (cut_lattice).
 void cut_at_end_planes(FibreLattice& lat, std::vector<bool>& keep, double length) {
   int last = 0;
   for (int r : lat.row)
     last = std::max(last, r);
   const auto outer = [&](int v) { return lat.row[v] == 0 || lat.row[v] == last; };
-  for (int v = 0; v < lat.size(); ++v)
-    if (outer(v))
-      keep[v] = false;
-  for (auto& fam : lat.families) {
-    std::vector<Bond> bonds;
-    std::vector<double> d_f0;
-    for (std::size_t b = 0; b < fam.bonds.size(); ++b) {
-      int a = fam.bonds[b][0], c = fam.bonds[b][1];
-      if (outer(a) && outer(c))
-        continue;
-      if (outer(a) || outer(c)) {
-        const int in = outer(a) ? c : a, out = outer(a) ? a : c;
-        const Eigen::Vector2d pa = lat.uv[static_cast<std::size_t>(in)];
-        Eigen::Vector2d d = lat.uv[static_cast<std::size_t>(out)] - pa;
-        if (lat.period > 0.0)
-          d.x() -= lat.period * std::round(d.x() / lat.period);
-        const double plane = lat.row[out] == 0 ? 0.0 : length;
-        Eigen::Vector2d q = pa + d * ((plane - pa.y()) / d.y());
-        q.y() = plane;
-        if (lat.period > 0.0)
-          q.x() -= lat.period * std::floor(q.x() / lat.period);
-        const int v = lat.size();
-        lat.uv.push_back(q);
-        lat.row.push_back(lat.row[out]);
-        keep.push_back(true);
-        if (outer(a))
-          a = v;
-        else
-          c = v;
-      }
-      bonds.push_back({a, c});
-      d_f0.push_back(fam.d_f0[b]);
-    }
-    fam.bonds = std::move(bonds);
-    fam.d_f0 = std::move(d_f0);
-  }
+  const auto crossing = [&](int in, int out) {
+    const Eigen::Vector2d pa = lat.uv[static_cast<std::size_t>(in)];
+    Eigen::Vector2d d = lat.uv[static_cast<std::size_t>(out)] - pa;
+    if (lat.period > 0.0)
+      d.x() -= lat.period * std::round(d.x() / lat.period);
+    const double plane = lat.row[out] == 0 ? 0.0 : length;
+    Eigen::Vector2d q = pa + d * ((plane - pa.y()) / d.y());
+    q.y() = plane;
+    if (lat.period > 0.0)
+      q.x() -= lat.period * std::floor(q.x() / lat.period);
+    return q;
+  };
+  // the rows beyond are whole lattice rows: no kept vertex lies on an end plane
+  cut_lattice(
+      lat, keep, outer, [](int) { return false; }, crossing);
 }
 
 } // namespace
@@ -105,9 +81,10 @@ TubeFibres tube_fibres(const GeometryConfig& g, const FibreConfig& fc) {
   const int f = 1 << g.refinement;
   // on_end_planes: the level-0 count of whole row spacings (rounded), refined; lattice: as many
   // whole spacings of this level as fit inside the tube (1e-9: exact fits count)
-  const int n_sp = fc.end_rows == FibreConfig::EndRows::on_end_planes
-                       ? std::max(1, static_cast<int>(std::lround(t.length / sp0))) * f
-                       : std::max(1, static_cast<int>(std::floor(t.length / (sp0 / f) * (1.0 + 1e-9))));
+  const int n_sp =
+      fc.end_rows == FibreConfig::EndRows::on_end_planes
+          ? std::max(1, static_cast<int>(std::lround(t.length / sp0))) * f
+          : std::max(1, static_cast<int>(std::floor(t.length / (sp0 / f) * (1.0 + 1e-9))));
   out.n_around = n0 * f;
   out.n_rows = n_sp + 1;
   out.side = side0 / f;

@@ -74,24 +74,9 @@ DispersedFibreSprings::DispersedFibreSprings(const WallMesh& mesh, std::vector<F
   }
 }
 
-void DispersedFibreSprings::law(const Element& b, double e, double& psi, double& d1,
-                                double& d2) {
-  psi = d1 = d2 = 0.0;
-  if (!(e > 0.0))
-    return; // the tension switch on E, as in the continuum
-  constexpr double cap = FibreSprings::exponent_cap();
-  static const double ec = std::exp(cap);
-  const double s = b.k2 * e * e;
-  const double g1 = s <= cap ? std::exp(s) : ec * (1.0 + (s - cap));
-  const double g2 = s <= cap ? g1 : ec;
-  if (s <= cap)
-    psi = 0.5 * b.v0k1 * e * e * (s > 1e-300 ? std::expm1(s) / s : 1.0);
-  else {
-    const double d = s - cap;
-    psi = 0.5 * b.v0k1 * (ec * (1.0 + d + 0.5 * d * d) - 1.0) / b.k2;
-  }
-  d1 = b.v0k1 * e * g1;
-  d2 = b.v0k1 * (g1 + 2.0 * b.k2 * e * e * g2);
+void DispersedFibreSprings::law(const Element& b, double e, double& psi, double& d1, double& d2) {
+  // the tension switch on E, as in the continuum
+  hgo_strain_law(e, b.v0k1, b.k2, psi, d1, d2);
 }
 
 double DispersedFibreSprings::invariant_and_derivatives(const Element& b, const Positions& x,

@@ -14,6 +14,32 @@ using Eigen::Vector3d;
 
 namespace {
 
+constexpr double cap = FibreSprings::exponent_cap();
+
+/// e^cap, the guard's scale.
+double exp_cap() {
+  static const double ec = std::exp(cap);
+  return ec;
+}
+
+/// g(s) = e^s for s <= cap, else its second-order Taylor continuation e^cap (1 + d + d^2/2),
+/// d = s - cap: g'(s) (first), and g''(s) (second).
+inline double guarded_exp_d1(double s) {
+  return s <= cap ? std::exp(s) : exp_cap() * (1.0 + (s - cap));
+}
+inline double guarded_exp_d2(double s, double g1) {
+  return s <= cap ? g1 : exp_cap();
+}
+
+/// V0 k1/(2 k2) (g(s) - 1) at strain e, s = k2 e^2; for small s E^2/2 * expm1(s)/s (exact limit
+/// k2 -> 0).
+inline double guarded_energy(double v0k1, double k2, double e, double s) {
+  if (s <= cap)
+    return 0.5 * v0k1 * e * e * (s > 1e-300 ? std::expm1(s) / s : 1.0);
+  const double d = s - cap;
+  return 0.5 * v0k1 * (exp_cap() * (1.0 + d + 0.5 * d * d) - 1.0) / k2;
+}
+
 /// The HGO law of one taut bond from lam2 = lambda^2 > 1, its only copy:
 /// U = V0 k1/(2 k2) (g(k2 E^2) - 1), E = lambda^2 - 1, with g(s) = e^s for s <= cap, else
 /// e^cap (1 + d + d^2/2), d = s - cap. Gives c1 = (dU/dl)/l = 2 k1 V0 E g'/l0^2 (no square root:
@@ -21,29 +47,31 @@ namespace {
 template <bool Energy, bool Second>
 inline void hgo_law(double lam2, double inv_l0, double inv_l0_sq, double v0k1, double k2,
                     double& phi, double& c1, double& d2) {
-  constexpr double cap = FibreSprings::exponent_cap();
-  static const double ec = std::exp(cap);
   const double e = lam2 - 1.0;
   const double s = k2 * e * e;
-  const double g1 = s <= cap ? std::exp(s) : ec * (1.0 + (s - cap));
+  const double g1 = guarded_exp_d1(s);
   c1 = 2.0 * v0k1 * inv_l0_sq * e * g1;
-  if constexpr (Energy) {
-    // k1 V0/(2 k2) (g - 1); for small s E^2/2 * expm1(s)/s (exact limit k2 -> 0)
-    if (s <= cap) {
-      phi = 0.5 * v0k1 * e * e * (s > 1e-300 ? std::expm1(s) / s : 1.0);
-    } else {
-      const double d = s - cap;
-      phi = 0.5 * v0k1 * (ec * (1.0 + d + 0.5 * d * d) - 1.0) / k2;
-    }
-  }
+  if constexpr (Energy)
+    phi = guarded_energy(v0k1, k2, e, s);
   if constexpr (Second) {
-    const double g2 = s <= cap ? g1 : ec;
+    const double g2 = guarded_exp_d2(s, g1);
     const double c = 2.0 * v0k1 * inv_l0;
     d2 = c * inv_l0 * ((e + 2.0 * lam2) * g1 + 4.0 * k2 * lam2 * e * e * g2);
   }
 }
 
 } // namespace
+
+void hgo_strain_law(double e, double v0k1, double k2, double& psi, double& d1, double& d2) {
+  psi = d1 = d2 = 0.0;
+  if (!(e > 0.0))
+    return;
+  const double s = k2 * e * e;
+  const double g1 = guarded_exp_d1(s);
+  psi = guarded_energy(v0k1, k2, e, s);
+  d1 = v0k1 * e * g1;
+  d2 = v0k1 * (g1 + 2.0 * k2 * e * e * guarded_exp_d2(s, g1));
+}
 
 PairLawValue FibreLawSet::at_length(std::size_t b, double l) const {
   const double lam = l * inv_l0[b];
@@ -81,13 +109,13 @@ std::optional<double> FibreLawSet::violation(std::size_t b, double l) const {
   return std::nullopt;
 }
 
-std::string FibreLawSet::describe(std::size_t n_bad, std::size_t b,
-                                  const std::array<int, 2>& pair, double worst, double l) const {
+std::string FibreLawSet::describe(std::size_t n_bad, std::size_t b, const std::array<int, 2>& pair,
+                                  double worst, double l) const {
   std::ostringstream s;
   s << "fibre_springs: " << n_bad << " bond(s) beyond the exponent cap k2 E^2 > "
     << FibreSprings::exponent_cap() << " (polynomial continuation active); worst bond " << b
-    << " (family " << family[b] << ", particles " << pair[0] << ", " << pair[1]
-    << ") at stretch " << l * inv_l0[b] << ", k2 E^2 = " << worst;
+    << " (family " << family[b] << ", particles " << pair[0] << ", " << pair[1] << ") at stretch "
+    << l * inv_l0[b] << ", k2 E^2 = " << worst;
   return s.str();
 }
 

@@ -13,6 +13,7 @@
 
 #include <Eigen/Core>
 
+#include <functional>
 #include <vector>
 
 namespace mesowall::dpd::mesh {
@@ -49,6 +50,17 @@ struct FibreLattice {
 /// omitted. d_f0 per bond: l0 sin 2α (diamond sides), l0 cos α (circumferential), l0 sin α
 /// (axial), eq. A10 and conventions §3. Throws std::runtime_error on invalid parameters.
 FibreLattice make_fibre_lattice(const FibreLatticeParams& p);
+
+/// Cuts the lattice back to a boundary: vertices with beyond(v) are not kept; a bond from a kept
+/// vertex to one beyond ends instead at a new vertex crossing(in, out) on the boundary (same
+/// family and d_f0, shorter rest length: the fibre spring's force depends only on the stretch,
+/// its volume d_f0 l0 h0 on its length; the new vertex takes the outer vertex's row); bonds wholly
+/// beyond, and bonds from a vertex on the boundary (on_boundary(in)) outwards, are dropped. Used
+/// by the tube's end planes and the sheet's side edges (FibreConfig::EndRows::cut).
+void cut_lattice(FibreLattice& lat, std::vector<bool>& keep,
+                 const std::function<bool(int)>& beyond,
+                 const std::function<bool(int)>& on_boundary,
+                 const std::function<Eigen::Vector2d(int in, int out)>& crossing);
 
 /// Tube diamond side (conventions §3 "Meshes"): the length closest to `requested` for which
 /// N = 2πR / (2 l0 sin α) is a whole number (N >= 1, written to `n_around`).

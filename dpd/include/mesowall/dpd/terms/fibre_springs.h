@@ -45,6 +45,12 @@ struct FibreLawSet {
 
 extern template class PairBondTerm<FibreLawSet>;
 
+/// The guarded HGO energy of one fibre as a function of its strain invariant E (FibreSprings: E =
+/// lambda^2 - 1; DispersedFibreSprings: the GOH E): psi = V0 k1/(2 k2) [g(k2 E^2) - 1] and its
+/// first two derivatives in E, with the exponent guard of FibreSprings; all zero for E <= 0 (the
+/// tension switch).
+void hgo_strain_law(double e, double v0k1, double k2, double& psi, double& d1, double& d2);
+
 class FibreSprings : public PairBondTerm<FibreLawSet> {
  public:
   /// Exponent k2 E^2 above which e^s is continued polynomially (e^300 ~ 1.9e130).
