@@ -4,6 +4,7 @@
 #include "mesowall/compare/case.h"
 
 #include "mesowall/compare/parameters/case_parameters.h"
+#include "mesowall/continuum/material/goh_material.h"
 #include "mesowall/dpd/mesh/sheet.h"
 
 #include <algorithm>
@@ -114,6 +115,39 @@ dpd::SceneConfig Case::to_scene_config() const {
   return s;
 }
 
+double Case::nominal_wall_stress() const {
+  const double H = geometry.thickness;
+  if (!is_tube()) {
+    const auto size = sheet_size();
+    const double share = std::max(loading.x_edge_share, loading.y_edge_share);
+    return share * loading.max_load / (std::min(size[0], size[1]) * H);
+  }
+  const double R = geometry.radius;
+  double sigma = 0.0;
+  if (loading.protocol == Protocol::axial_force) {
+    sigma = std::max(loading.fixed_pressure_kPa * R / H,
+                     std::abs(loading.max_load) / (2.0 * M_PI * R * H));
+  } else {
+    sigma = loading.max_load * R / H;
+  }
+  if (loading.axial_stretch > 0) {
+    // the incompressible wall pulled to lambda_z alone: sigma_z - sigma_r
+    const double lz = loading.axial_stretch;
+    const double lt = 1.0 / std::sqrt(lz);
+    const Eigen::Vector3d s = continuum::GohMaterial(goh_parameters_with_bulk(1.0))
+                                  .stress_hat(Eigen::Vector3d(lt, lt, lz));
+    sigma = std::max(sigma, std::abs(s(2) - s(0)));
+  }
+  return sigma;
+}
+
+double Case::fe_bulk_ratio() const {
+  if (continuum.fe_bulk_ratio > 0)
+    return continuum.fe_bulk_ratio;
+  const double ratio = 1e3 * nominal_wall_stress() / matrix.mu0;
+  return std::clamp(ratio, 1e5, 1e8);
+}
+
 std::array<double, 2> Case::sheet_size() const {
   if (is_tube())
     throw std::logic_error("Case::sheet_size: case '" + name + "' is a tube");
@@ -122,12 +156,16 @@ std::array<double, 2> Case::sheet_size() const {
 }
 
 continuum::GohParameters Case::goh_parameters() const {
+  return goh_parameters_with_bulk(fe_bulk_ratio() * matrix.mu0);
+}
+
+continuum::GohParameters Case::goh_parameters_with_bulk(double bulk_modulus) const {
   const double a = fibres.alpha_deg * M_PI / 180.0;
   const bool tube = is_tube();
   continuum::GohParameters g;
   g.mu = matrix.mu0;
   g.tension_only = true;
-  g.bulk_modulus = continuum.fe_bulk_ratio * matrix.mu0;
+  g.bulk_modulus = bulk_modulus;
   auto add = [&](const Eigen::Vector3d& dir, const dpd::FibreLaw& law) {
     continuum::FibreFamilyParameters f;
     f.a0 = dir.normalized();

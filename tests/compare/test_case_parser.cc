@@ -145,7 +145,7 @@ TEST(CaseParser, BendingIsAbsentAndTheCurvatureStabiliserIsSizedFromTheCaseByDef
       "small.prm");
   EXPECT_FALSE(dpd::select_terms(off.to_scene_config()).matrix_curvature_difference);
   EXPECT_EQ(c.fibres.end_rows, dpd::FibreConfig::EndRows::cut);
-  EXPECT_DOUBLE_EQ(c.continuum.fe_bulk_ratio, 1e5);
+  EXPECT_DOUBLE_EQ(c.continuum.fe_bulk_ratio, -1.0); // "default"
 }
 
 TEST(CaseParser, AngleInRadiansConvertsToDegrees) {
@@ -415,7 +415,7 @@ TEST(Defaults, ADefaultConstructedCaseHasTheDeclaredDefaults) {
   for (Model m : {Model::dpd, Model::membrane, Model::thickwall, Model::fe, Model::cauchy_born})
     EXPECT_EQ(model_input_key(built, m), model_input_key(parsed, m)) << to_string(m);
   EXPECT_DOUBLE_EQ(built.fibres.diagonal.k1, 996.6);
-  EXPECT_DOUBLE_EQ(built.continuum.fe_bulk_ratio, 1e5);
+  EXPECT_DOUBLE_EQ(built.continuum.fe_bulk_ratio, -1.0);
 }
 
 TEST(CaseKinds, APeelCaseWithoutItsKindIsToldSo) {

@@ -158,9 +158,11 @@ void entries_of(Entries& e, ContinuumConfig& c) {
   e.section("continuum", fe);
   e.integer("fe refinement", c.fe_refinement, 0, 6, "0", "global refinements of the FE mesh");
   e.integer("fe degree", c.fe_degree, 1, 4, "2", "FE polynomial degree");
-  e.quantity("fe bulk ratio", c.fe_bulk_ratio, QuantityPattern(Dim::none, 1, inf), "1e5",
-             "K / mu0 of the volumetric penalty (>= 1000; the default makes the volumetric "
-             "error negligible)");
+  e.quantity("fe bulk ratio", c.fe_bulk_ratio, QuantityPattern(Dim::none, 1, inf, true, "default"),
+             -1.0, "default",
+             "K / mu0 of the volumetric penalty (>= 1000; default: 1e3 times the nominal wall "
+             "stress at the last load over mu0, within 1e5 ... 1e8, so that the volumetric "
+             "error is negligible; docs/fe.md)");
   e.integer("fe axial cells", c.fe_n_axial_cells, 1, 1000, "1",
             "coarse FE cells along the axis / y");
   e.integer("fe radial cells", c.fe_n_radial_cells, 1, 1000, "2",

@@ -21,7 +21,7 @@ namespace fe = continuum::fe;
 fe::FeSolverOptions solver_options(const Case& c) {
   fe::FeSolverOptions opt;
   opt.degree = c.continuum.fe_degree;
-  opt.bulk_modulus_ratio = c.continuum.fe_bulk_ratio;
+  opt.bulk_modulus_ratio = c.fe_bulk_ratio();
   return opt;
 }
 

@@ -174,8 +174,11 @@ Json summary_json(const CaseRun& run) {
       cpu += r.cpu_seconds;
   j["cpu_seconds"] = number(cpu);
   Json& models = j["models"] = Json::object();
-  for (const auto& r : run.runs)
-    models[to_string(r.model)] = model_entry(r);
+  for (const auto& r : run.runs) {
+    Json& m = models[to_string(r.model)] = model_entry(r);
+    if (r.model == Model::fe)
+      m["bulk_ratio"] = number(c.fe_bulk_ratio()); // K / mu0 the FE solved with
+  }
   Json& comparisons = j["comparisons"] = Json::array();
   for (const auto& p : run.pairs)
     comparisons.push_back(comparison_entry(p));

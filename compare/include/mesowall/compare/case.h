@@ -37,7 +37,7 @@ struct ContinuumConfig {
   int thick_wall_points{};          ///< quadrature points through the wall (thick wall)
   int fe_refinement{};              ///< global refinements of the FE mesh
   int fe_degree{};                  ///< FE polynomial degree
-  double fe_bulk_ratio{};           ///< K / mu of the volumetric penalty (>= 1000)
+  double fe_bulk_ratio{};           ///< K / mu of the volumetric penalty; < 0: default
   int fe_n_axial_cells{};           ///< FE cells along the tube axis / sheet side
   int fe_n_radial_cells{};          ///< FE cells through the thickness
   int fe_n_circumferential_cells{}; ///< FE cells around the (quarter or full) tube
@@ -107,9 +107,23 @@ struct Case {
   /// this sheet, so that the models compare the same problem. Sheets only.
   std::array<double, 2> sheet_size() const;
 
+  /// K / mu0 of the FE's volumetric penalty: the case's `fe bulk ratio`, or by default
+  /// 1e3 sigma / mu0 clamped to [1e5, 1e8], sigma the wall's nominal stress at the last load
+  /// (nominal_wall_stress()): the FE's volumetric strain, and so its error against the
+  /// incompressible references, scales as sigma / K (docs/fe.md "Compressibility").
+  double fe_bulk_ratio() const;
+  /// The largest nominal stress of the wall along the load path, kPa: P R / H (tube pressure,
+  /// and the fixed pressure of the axial-force protocol), N / (2 pi R H) (end-ring force), the
+  /// incompressible uniaxial stress of a prescribed axial stretch, or share F / (L H) (sheet
+  /// edges, the shorter side).
+  double nominal_wall_stress() const;
+
   /// GOH parameters of the continuum side (fibre directions in the tube's (e_r, e_θ, e_z) basis
-  /// or the sheet's (x, y, z)); bulk_modulus = fe_bulk_ratio * mu0.
+  /// or the sheet's (x, y, z)); bulk_modulus = fe_bulk_ratio() * mu0.
   continuum::GohParameters goh_parameters() const;
+
+ private:
+  continuum::GohParameters goh_parameters_with_bulk(double bulk_modulus) const;
 };
 
 } // namespace mesowall::compare
