@@ -77,9 +77,8 @@ double increment_ratio(const LoadStep& a, const LoadStep& b, const LoadStep& c) 
 /// Load-step predictor (RunOptions::predictor): puts x_last + r (x_last - x_last2) on the free
 /// DOFs when its relative force residual under the loads `to` is below that of x_last; otherwise
 /// leaves x_last. Returns true if the extrapolated state was kept. The scene is left refreshed.
-bool predict_state(Scene& scene, const LoadApplier& apply, const LoadStep& from,
-                   const LoadStep& to, const Positions& x_last, const Positions& x_last2,
-                   double r) {
+bool predict_state(Scene& scene, const LoadApplier& apply, const LoadStep& from, const LoadStep& to,
+                   const Positions& x_last, const Positions& x_last2, double r) {
   Particles& p = scene.particles;
   Constraints c;
   c.resize(p.size());
@@ -131,7 +130,7 @@ double section_residual(const Scene& scene, double z_cut) {
 /// leaves the bracket (or a secant slope that is not positive and finite) is replaced by the
 /// bracket's midpoint (or by the fixed-point step of slope 1 while there is no bracket).
 class EndForceRootFind {
-public:
+ public:
   /// The next end force after measuring g(fa) = err.
   double next(double fa, double err) {
     if (err < 0 && (!has_lo_ || fa > lo_))
@@ -153,11 +152,10 @@ public:
     return x;
   }
 
-private:
+ private:
   bool has_lo_ = false, has_hi_ = false, has_prev_ = false;
   double lo_ = 0, hi_ = 0, fa_prev_ = 0, err_prev_ = 0;
 };
-
 
 /// One quasi-static run along a scene's load path, in the steps run() calls: the table's
 /// columns, then per load step the solve (predictor, cuts, redo from the last converged state),
@@ -187,8 +185,11 @@ class QuasiStaticRun {
       try {
         solve(step);
         control_middle_section(step);
+        stiffen_binding(step);
       } catch (const DivergenceError& e) {
         run_.failure = e.what();
+        if (binding_)
+          run_.binding_stiffness = binding_->stiffness();
         run_.wall_seconds =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         if (verbose_)
@@ -200,12 +201,13 @@ class QuasiStaticRun {
       record(step);
     }
     run_.completed = true;
+    if (binding_)
+      run_.binding_stiffness = binding_->stiffness();
     run_.wall_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (verbose_)
-      std::cerr << "run '" << config_.name << "': " << path.size() << " steps, "
-                << run_.n_particles << " particles, " << run_.wall_seconds << " s ("
-                << run_.method << ")\n";
+      std::cerr << "run '" << config_.name << "': " << path.size() << " steps, " << run_.n_particles
+                << " particles, " << run_.wall_seconds << " s (" << run_.method << ")\n";
     return run_;
   }
 
@@ -271,7 +273,7 @@ class QuasiStaticRun {
       sregions_ = std::make_unique<SheetRegions>(sheet_regions(scene_.mesh));
     }
     has_edges_ = scene_.find_term("edge_forces") != nullptr;
-    binding_ = dynamic_cast<const FibreMatrixBinding*>(scene_.find_term("fibre_matrix_binding"));
+    binding_ = dynamic_cast<FibreMatrixBinding*>(scene_.find_term("fibre_matrix_binding"));
     force_tol_scale_ = std::max(scene_.force_unit, 1e-12);
   }
 
@@ -303,8 +305,8 @@ class QuasiStaticRun {
     const bool predicted = ratio > 0.0 && predict_state(scene_, apply_, previous_, s.applied,
                                                         x_last_, x_last2_, ratio);
     try {
-      s.out = solve_load_step(scene_, *solver_, apply_, previous_, s.applied, k,
-                              options_.max_cuts, verbose_);
+      s.out = solve_load_step(scene_, *solver_, apply_, previous_, s.applied, k, options_.max_cuts,
+                              verbose_);
     } catch (const DivergenceError& e) {
       if (!predicted)
         throw;
@@ -318,8 +320,8 @@ class QuasiStaticRun {
       apply_(scene_, previous_, previous_, c);
       scene_.update_state();
       scene_.compute_forces();
-      s.out = solve_load_step(scene_, *solver_, apply_, previous_, s.applied, k,
-                              options_.max_cuts, verbose_);
+      s.out = solve_load_step(scene_, *solver_, apply_, previous_, s.applied, k, options_.max_cuts,
+                              verbose_);
     }
   }
 
@@ -374,16 +376,73 @@ class QuasiStaticRun {
       s.out.report = more.report;
       s.applied = next;
     }
-    throw DivergenceError("load step " + std::to_string(s.k) + " (" + describe(s.load) +
-                              "): the middle-section " +
-                              (s.match_stretch ? "stretch" : "axial force") +
-                              " did not reach the requested value in " +
-                              std::to_string(s.n_match) + " end-load corrections" +
-                              (s.match_force ? " (last difference " + std::to_string(last_err) +
-                                                   " mN, residual floor " +
-                                                   std::to_string(last_floor) + " mN)"
-                                             : std::string()),
-                          static_cast<int>(s.k));
+    throw DivergenceError(
+        "load step " + std::to_string(s.k) + " (" + describe(s.load) + "): the middle-section " +
+            (s.match_stretch ? "stretch" : "axial force") +
+            " did not reach the requested value in " + std::to_string(s.n_match) +
+            " end-load corrections" +
+            (s.match_force ? " (last difference " + std::to_string(last_err) +
+                                 " mN, residual floor " + std::to_string(last_floor) + " mN)"
+                           : std::string()),
+        static_cast<int>(s.k));
+  }
+
+  /// With the default k_mf (FibreConfig::binding_slip_target > 0, Newton): while the converged
+  /// step's largest binding distance exceeds the target fraction of the lattice edge, raises k_mf
+  /// by 1.5 times the excess (the distance is T / k_mf for the force T a binding carries; at most
+  /// 10x per raise and 1e4x the default in all) and solves the step again from its own state at
+  /// the same loads. A solve that fails restores the last stiffness and state: the step keeps its
+  /// slip, and the result its warning.
+  void stiffen_binding(Step& s) {
+    const FibreConfig& f = config_.fibres;
+    if (!binding_ || !(f.k_mf < 0.0) || !(f.binding_slip_target > 0.0) ||
+        solver_->name() != "newton")
+      return;
+    if (k_default_ <= 0.0)
+      k_default_ = binding_->stiffness();
+    const double edge = config_.geometry.l0 / std::ldexp(1.0, config_.geometry.refinement);
+    const double target = f.binding_slip_target * edge;
+    for (int raise = 0; raise < 8; ++raise) {
+      const double slip = binding_->max_distance(scene_.particles.x);
+      const double k0 = binding_->stiffness();
+      const double k1 = std::min(k0 * std::min(10.0, 1.5 * slip / target), 1e4 * k_default_);
+      if (slip <= target || !(k1 > k0))
+        return;
+      const Positions x_keep = scene_.particles.x;
+      const int n_match = s.n_match;
+      binding_->set_stiffness(k1);
+      scene_.update_state();
+      scene_.compute_forces();
+      try {
+        const LoadStepOutcome more =
+            solve_load_step(scene_, *solver_, apply_, s.applied, s.applied, static_cast<int>(s.k),
+                            options_.max_cuts, verbose_);
+        s.out.iterations += more.iterations;
+        s.out.n_cuts += more.n_cuts;
+        s.out.report = more.report;
+        s.n_match = 0;
+        control_middle_section(s);
+        s.n_match += n_match;
+      } catch (const DivergenceError& e) {
+        if (verbose_)
+          std::cerr << "  load step " << s.k << ": k_mf " << k1 << " mN/mm did not converge ("
+                    << e.what() << "); kept " << k0 << " mN/mm\n";
+        binding_->set_stiffness(k0);
+        s.n_match = n_match;
+        Constraints c;
+        c.resize(scene_.particles.size());
+        scene_.particles.x = x_keep;
+        scene_.particles.v.setZero();
+        apply_(scene_, s.applied, s.applied, c);
+        scene_.update_state();
+        scene_.compute_forces();
+        return;
+      }
+      ++run_.n_binding_raises;
+      if (verbose_)
+        std::cerr << "  load step " << s.k << ": binding distance " << slip << " mm > " << target
+                  << " mm; k_mf " << k0 << " -> " << k1 << " mN/mm, step solved again\n";
+    }
   }
 
   /// Keeps the converged state for the predictor, updates the end-load ratio / offset of the
@@ -407,9 +466,9 @@ class QuasiStaticRun {
     if (vtk_)
       vtk_->write(scene_, row.front());
     if (verbose_) {
-      std::cerr << "step " << s.k + 1 << "/" << config_.load_path.size() << " ("
-                << describe(s.load) << "): " << s.out.iterations << " iterations, "
-                << s.out.n_cuts << " cuts, residual " << s.out.report.residual << ";";
+      std::cerr << "step " << s.k + 1 << "/" << config_.load_path.size() << " (" << describe(s.load)
+                << "): " << s.out.iterations << " iterations, " << s.out.n_cuts
+                << " cuts, residual " << s.out.report.residual << ";";
       for (std::size_t c = 1; c + 2 < row.size(); ++c)
         std::cerr << " " << run_.table.columns[c] << " " << row[c];
       std::cerr << "\n";
@@ -459,7 +518,8 @@ class QuasiStaticRun {
   std::unique_ptr<SheetRegions> sregions_;
   const std::vector<int>* zmax_ = nullptr;
   bool has_edges_ = false;
-  const FibreMatrixBinding* binding_ = nullptr;
+  FibreMatrixBinding* binding_ = nullptr;
+  double k_default_ = 0.0; // the binding stiffness the scene was built with
   double z_cut_ = 0.0;
   double force_tol_scale_ = 1.0;
   double stretch_ratio_ = 1.0; // end-to-end stretch / middle-third stretch of the last step

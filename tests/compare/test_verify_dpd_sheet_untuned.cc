@@ -153,13 +153,16 @@ TEST(VerifyDpdSheetUntuned, UnequalEdgeForceSharesWithinOnePercent) {
 }
 
 // A case can converge and still not be the homogenised wall: the stiff sweep sheet 0006 (wlc_pow,
-// k1 = 735 mu0, k2 = 303, 620 N at 1:0.5, at its fibre limit) reaches its last load with the
-// fibres slid by ~1 mm against the matrix (the default k_mf = 1e4 mu0 H is soft for those fibre
-// forces) and is 26 % off its Cauchy-Born membrane; the run says so. The untuned four-fibre sheet
-// above (0.05 % off) slides by 0.7 % of the edge and is not flagged.
-TEST(VerifyDpdSheetUntuned, BindingSlipIsReportedWhereTheFibresDoNotFollowTheMatrix) {
-  const Case stiff = parse_case_string(R"(
+// k1 = 735 mu0, k2 = 303, 620 N at 1:0.5, at its fibre limit) with its binding held at the
+// default k_mf = 1e4 mu0 H (binding slip target 0) reaches its last load with the fibres slid by
+// ~1 mm against the matrix and is 26 % off its Cauchy-Born membrane; the run says so. With the
+// defaults the run raises k_mf until the slip is within 1 % of the edge, and the same sheet is
+// within 0.1 % in lambda_x and 4 % in lambda_y (the rest is the lattice's: at 4x with a stiff
+// binding it is 0.27 %). The untuned four-fibre sheet above (0.05 % off) slides by 0.7 % of the
+// edge: neither raised nor flagged.
+const std::string stiff_sheet = R"(
 set name = sweep_0006
+set models = dpd, cauchy_born
 subsection geometry
   set kind = sheet
   set length = 10 mm
@@ -174,24 +177,53 @@ subsection material
     set k2 = 303.482
   end
 end
-subsection dpd
-  set matrix model = wlc_pow
-  set l0 = 0.5 mm
-end
 subsection loading
   set protocol = edge_force
   set max load = 620462 mN
   set steps = 5
   set y edge force share = 0.5
 end
-)");
+subsection comparison
+  set reference = cauchy_born
+end
+subsection dpd
+  set matrix model = wlc_pow
+  set l0 = 0.5 mm
+)";
+
+TEST(VerifyDpdSheetUntuned, BindingSlipIsReportedWhereTheFibresDoNotFollowTheMatrix) {
+  const Case stiff =
+      parse_case_string(stiff_sheet + "  set binding slip target = 0\nend\n", "fixed.prm");
   const ModelResult bad = run_model(stiff, Model::dpd);
   ASSERT_TRUE(bad.ok()) << bad.message;
   EXPECT_GT(bad.binding_slip_ratio, 1.0);
+  EXPECT_EQ(bad.binding_raises, 0);
   EXPECT_NE(bad.warning.find("k_mf"), std::string::npos) << bad.warning;
   EXPECT_NE(progress_line(stiff, bad).find("warning"), std::string::npos);
   const ModelResult good = run_model(parse_case_string(four_fibre_sheet), Model::dpd);
   ASSERT_TRUE(good.ok()) << good.message;
-  EXPECT_LT(good.binding_slip_ratio, 0.5 * binding_slip_warning_ratio);
+  EXPECT_LT(good.binding_slip_ratio, 0.01);
+  EXPECT_EQ(good.binding_raises, 0);
   EXPECT_TRUE(good.warning.empty()) << good.warning;
+}
+
+TEST(VerifyDpdSheetUntuned, TheDefaultBindingStiffensUntilTheFibresFollowTheMatrix) {
+  const Case c = parse_case_string(stiff_sheet + "end\n", "default.prm");
+  const ModelResult dpd = run_model(c, Model::dpd);
+  const ModelResult ref = run_model(c, Model::cauchy_born);
+  ASSERT_TRUE(dpd.ok()) << dpd.message;
+  ASSERT_TRUE(ref.ok()) << ref.message;
+  const double k_default = 1e4 * 7.97904 * 0.203205;
+  const double ex = max_relative(dpd.table, ref.table, "lambda_x");
+  const double ey = max_relative(dpd.table, ref.table, "lambda_y");
+  std::cout << "[binding] k_mf " << dpd.binding_stiffness / k_default << " x default after "
+            << dpd.binding_raises << " raises, slip " << 100 * dpd.binding_slip_ratio
+            << " % of the edge; lambda_x " << 100 * ex << " %, lambda_y " << 100 * ey << " %"
+            << std::endl;
+  EXPECT_GT(dpd.binding_raises, 0);
+  EXPECT_GT(dpd.binding_stiffness, 10 * k_default);
+  EXPECT_LE(dpd.binding_slip_ratio, 0.01 * (1 + 1e-9));
+  EXPECT_TRUE(dpd.warning.empty()) << dpd.warning;
+  EXPECT_LT(ex, 1e-3);
+  EXPECT_LT(ey, 0.04);
 }

@@ -42,3 +42,26 @@ TEST(TermBinding, ForceIsMinusEnergyGradientHessianThirdLawVirial) {
     expect_consistent_term(term, x, c, "seed " + std::to_string(seed));
   }
 }
+
+// set_stiffness (the quasi-static run's raise of a binding that slides): the term is the one
+// built with the new k_mf, forces, energy, Hessian and stiffness bound alike.
+TEST(TermBinding, SetStiffnessGivesTheTermBuiltWithThatStiffness) {
+  WallMesh m = make_lattice(4, 5, 1.0, 0.4);
+  perturb_reference(m, 0.1, 2);
+  add_fibre_overlay(m, Eigen::Vector3d(0.6, 0.1, 0.3));
+  FibreMatrixBinding raised(m, 3e4);
+  raised.set_stiffness(7.5e5);
+  const FibreMatrixBinding built(m, 7.5e5);
+  EXPECT_DOUBLE_EQ(raised.stiffness(), 7.5e5);
+  const Positions x = perturbed(m.X0, 0.1, 6);
+  EXPECT_NEAR(raised.energy(x), built.energy(x), 1e-12 * built.energy(x));
+  EXPECT_LT((forces(raised, x) - forces(built, x)).cwiseAbs().maxCoeff(),
+            1e-12 * forces(built, x).cwiseAbs().maxCoeff());
+  EXPECT_NEAR(raised.stiffness_bound(x), built.stiffness_bound(x),
+              1e-12 * built.stiffness_bound(x));
+  TermChecks c;
+  c.asymmetry = 1e-14;
+  c.bound_slack = 1e-12;
+  expect_consistent_term(raised, x, c, "raised");
+  EXPECT_THROW(raised.set_stiffness(0.0), std::invalid_argument);
+}

@@ -114,7 +114,13 @@ void entries_of(Entries& e, dpd::FibreConfig& f) {
   e.quantity("fibre l0", f.l0, QuantityPattern(Dim::length, 0, inf, false, "default"), 0.0,
              "default", "requested fibre diamond side; default: from the matrix mesh");
   e.quantity("k_mf", f.k_mf, QuantityPattern(Dim::stiffness, 0, inf, false, "default"), -1.0,
-             "default", "fibre-matrix binding; default 1e4 mu0 H");
+             "default",
+             "fibre-matrix binding; default 1e4 mu0 H, raised by a quasi-static run wherever a "
+             "load step ends with the fibres sliding beyond the binding slip target");
+  e.quantity("binding slip target", f.binding_slip_target, QuantityPattern(Dim::none, 0, 1), "0.01",
+             "with the default k_mf: largest fibre-matrix binding distance of a converged load "
+             "step, as a fraction of the lattice edge, before k_mf is raised and the step solved "
+             "again (0: k_mf fixed; docs/dpd-engine.md)");
   e.selection<R>("fibre end rows", f.end_rows,
                  {{"end planes", R::on_end_planes}, {"lattice", R::lattice}, {"cut", R::cut}},
                  "cut",

@@ -50,13 +50,16 @@ ModelResult dpd(const Case& c, const std::string& vtk_directory) {
   r.table = to_output_contract(c, r.model, reported_rows(c, run.table));
   r.n_steps = static_cast<int>(r.table.rows.size());
   r.binding_slip = run.max_binding_slip;
+  r.binding_stiffness = run.binding_stiffness;
+  r.binding_raises = run.n_binding_raises;
   r.binding_slip_ratio =
       run.max_binding_slip / (c.geometry.l0 / std::ldexp(1.0, c.geometry.refinement));
   if (r.binding_slip_ratio > binding_slip_warning_ratio) {
     std::ostringstream w;
     w << "the fibres slide against the matrix by up to " << r.binding_slip << " mm ("
       << 100.0 * r.binding_slip_ratio << " % of the lattice edge): the binding k_mf is soft for "
-      << "these fibre forces, so the DPD is not the homogenised wall; raise dpd/k_mf";
+      << "these fibre forces, so the DPD is not the homogenised wall; raise dpd/k_mf (it ended at "
+      << r.binding_stiffness << " mN/mm)";
     r.warning = w.str();
   }
   if (!run.completed) {

@@ -50,6 +50,8 @@ Json model_entry(const ModelResult& r) {
   if (r.model == Model::dpd) {
     j["binding_slip_mm"] = number(r.binding_slip);
     j["binding_slip_over_edge"] = number(r.binding_slip_ratio);
+    j["k_mf_mN_per_mm"] = number(r.binding_stiffness);
+    j["binding_raises"] = r.binding_raises;
   }
   if (!r.warning.empty())
     j["warning"] = r.warning;

@@ -60,8 +60,8 @@ std::vector<double> measure_ensemble(PeelCaseRun& out) {
   return f;
 }
 
-Json peel_summary(const PeelCase& c, const dpd::PeelConfig& cfg, bool quick,
-                  const PeelCaseRun& out, const std::vector<double>& seed_forces) {
+Json peel_summary(const PeelCase& c, const dpd::PeelConfig& cfg, bool quick, const PeelCaseRun& out,
+                  const std::vector<double>& seed_forces) {
   const auto& runs = out.result.runs;
   Json j;
   j["case"] = c.name;
@@ -222,16 +222,15 @@ void run_fe_reference(const PeelCase& c, const PeelCaseOptions& o, const fs::pat
   if (o.progress) {
     std::ostringstream s;
     s << std::setprecision(5) << "peel " << c.name << ": FE steady force " << out.fe.steady_force
-      << " mN/mm, energy balance " << out.balance.force_per_width << " (G/2 = "
-      << out.fe.toughness / 2 << "); " << out.fe.n_dofs << " dofs, " << out.fe.n_steps
+      << " mN/mm, energy balance " << out.balance.force_per_width
+      << " (G/2 = " << out.fe.toughness / 2 << "); " << out.fe.n_dofs << " dofs, " << out.fe.n_steps
       << " steps, " << std::fixed << std::setprecision(1) << out.fe_cpu_seconds << " s CPU";
     o.progress(s.str());
   }
 }
 
 /// peel_fe_vs_dpd.png: the DPD and FE curves in dir, the energy balance, the experiment.
-void plot_models(const fs::path& dir, const PeelCase& c, const PeelCaseOptions& o,
-                 double balance) {
+void plot_models(const fs::path& dir, const PeelCase& c, const PeelCaseOptions& o, double balance) {
   std::vector<std::string> args = {dir.string()};
   if (balance > 0.0) {
     args.push_back("--balance");

@@ -99,6 +99,8 @@ void put_result(Writer& w, const ModelResult& r) {
   w.put(r.iterations);
   w.put(r.binding_slip);
   w.put(r.binding_slip_ratio);
+  w.put(r.binding_stiffness);
+  w.put(r.binding_raises);
   w.put(r.warning);
   w.put(r.reused_from);
 }
@@ -122,6 +124,8 @@ ModelResult get_result(Reader& in) {
   in.get(r.iterations);
   in.get(r.binding_slip);
   in.get(r.binding_slip_ratio);
+  in.get(r.binding_stiffness);
+  in.get(r.binding_raises);
   in.get(r.warning);
   in.get(r.reused_from);
   return r;

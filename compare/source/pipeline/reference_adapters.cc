@@ -40,7 +40,8 @@ ModelResult thick_wall(const Case& c) {
   Table t = c.loading.protocol == Protocol::axial_force
                 ? tw.sweep_axial_force(c.loading.fixed_pressure_kPa, c.loads(), false)
                 : tw.sweep_pressure(c.loads(), c.loading.axial_stretch, false);
-  ModelResult r = result_with(Model::thickwall, to_output_contract(c, Model::thickwall, std::move(t)));
+  ModelResult r =
+      result_with(Model::thickwall, to_output_contract(c, Model::thickwall, std::move(t)));
   r.n_quadrature_points = tw.n_points();
   return r;
 }

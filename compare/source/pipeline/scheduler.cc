@@ -26,9 +26,9 @@ using Clock = std::chrono::steady_clock;
 struct Task {
   std::size_t case_index = 0, slot = 0; ///< the case and the model's place in its run order
   Model model = Model::membrane;
-  int duplicate_of = -1;       ///< index of the task whose result is reused
-  std::vector<int> reused_by;  ///< tasks that reuse this one's result
-  std::string origin;          ///< a case on another rank whose equal run this one stands for
+  int duplicate_of = -1;      ///< index of the task whose result is reused
+  std::vector<int> reused_by; ///< tasks that reuse this one's result
+  std::string origin;         ///< a case on another rank whose equal run this one stands for
 };
 
 /// Kinds in start order: the algebraic references first (milliseconds; they let cases complete
@@ -69,8 +69,13 @@ class Batch {
  public:
   Batch(const std::vector<Case>& cases, const RunOptions& options,
         const std::function<void(const CaseRun&)>& on_case)
-      : cases_(cases), options_(options), on_case_(on_case), runs_(cases.size()),
-        remaining_(cases.size(), 0), started_(cases.size()), case_started_(cases.size(), false) {
+      : cases_(cases)
+      , options_(options)
+      , on_case_(on_case)
+      , runs_(cases.size())
+      , remaining_(cases.size(), 0)
+      , started_(cases.size())
+      , case_started_(cases.size(), false) {
     make_tasks();
     fill_queues();
     unwritten_ = options;
@@ -237,7 +242,7 @@ class Batch {
   std::vector<Clock::time_point> started_;
   std::vector<bool> case_started_;
   std::deque<int> fe_queue_, other_queue_;
-  std::mutex mutex_;          ///< queues, runs, remaining, progress, on_case
+  std::mutex mutex_;           ///< queues, runs, remaining, progress, on_case
   std::exception_ptr failure_; ///< an I/O failure while writing a case
 };
 

@@ -44,7 +44,8 @@ std::vector<Case> all_cases(const std::string& dir) {
 
 /// A stream that drops what it is given (the summary lines of the ranks other than 0).
 struct NullStream : std::ostream {
-  NullStream() : std::ostream(nullptr) {}
+  NullStream()
+      : std::ostream(nullptr) {}
 };
 
 /// Under mpirun every rank runs the steps: the batch and the peel cases are split across the
@@ -53,8 +54,12 @@ struct NullStream : std::ostream {
 class Verify {
  public:
   Verify(const CommandOptions& o, std::ostream& out, std::ostream& err)
-      : o_(o), root_(world_rank() == 0), out_(root_ ? out : null_), err_(root_ ? err : null_),
-        progress_(out), t0_(Clock::now()) {}
+      : o_(o)
+      , root_(world_rank() == 0)
+      , out_(root_ ? out : null_)
+      , err_(root_ ? err : null_)
+      , progress_(out)
+      , t0_(Clock::now()) {}
 
   int run() {
     read_cases();
@@ -214,9 +219,8 @@ class Verify {
   /// The runs of the cases (not the study variants); a case without a run (the batch failed)
   /// is listed without data.
   std::vector<CaseRun> case_runs() const {
-    std::vector<CaseRun> runs(runs_.begin(),
-                              runs_.begin() + static_cast<long>(std::min(runs_.size(),
-                                                                         cases_.size())));
+    std::vector<CaseRun> runs(
+        runs_.begin(), runs_.begin() + static_cast<long>(std::min(runs_.size(), cases_.size())));
     for (std::size_t k = runs.size(); k < cases_.size(); ++k)
       runs.push_back(CaseRun{cases_[k], {}, {}, 0.0, 0.0, {}});
     return runs;

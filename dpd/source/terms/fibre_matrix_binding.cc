@@ -31,12 +31,18 @@ FibreMatrixBinding::FibreMatrixBinding(const WallMesh& mesh, double k_mf)
     bound_ = *std::max_element(diag.begin(), diag.end());
 }
 
+void FibreMatrixBinding::set_stiffness(double k_mf) {
+  if (!(k_mf > 0.0) || !std::isfinite(k_mf))
+    throw std::invalid_argument("FibreMatrixBinding: k_mf must be positive and finite");
+  bound_ *= k_mf / k_;
+  k_ = k_mf;
+}
+
 double FibreMatrixBinding::energy(const Positions& x) const {
   return energy_range(x, 0, p_.size());
 }
 
-double FibreMatrixBinding::energy_range(const Positions& x, std::size_t b0,
-                                        std::size_t b1) const {
+double FibreMatrixBinding::energy_range(const Positions& x, std::size_t b0, std::size_t b1) const {
   double e = 0.0;
   for (std::size_t b = b0; b < b1; ++b) {
     const auto& p = p_[b];

@@ -54,8 +54,12 @@ struct DpdRun {
   /// particles against the matrix their bindings tie them to (0 without bindings). Small against
   /// the lattice edge when the binding does what it stands for (the fibres follow the matrix).
   double max_binding_slip = 0.0;
-  bool completed = false; ///< every load step converged
-  std::string failure;    ///< message of the failed step (completed == false)
+  /// The binding stiffness k_mf at the end of the run (mN/mm; 0 without bindings): the case's
+  /// value, or the default raised wherever a step slid beyond FibreConfig::binding_slip_target.
+  double binding_stiffness = 0.0;
+  int n_binding_raises = 0; ///< load steps solved again with a stiffer binding
+  bool completed = false;   ///< every load step converged
+  std::string failure;      ///< message of the failed step (completed == false)
 };
 
 /// The rigid-body pins and planar constraint of a scene (no prescribed stretch): sheet: all z,

@@ -3,9 +3,9 @@
 /// @brief Plain parameters of a DPD scene: what compare::Case fills from a .prm file and what
 /// dpd::build_scene() turns into particles, topology and terms. Units of conventions §1.
 
+#include <array>
 #include <cmath>
 #include <cstdint>
-#include <array>
 #include <limits>
 #include <string>
 #include <vector>
@@ -45,8 +45,11 @@ struct FibreConfig {
   FibreLaw circumferential; ///< four-fibre only (x direction on a sheet)
   FibreLaw axial;           ///< four-fibre only (y direction on a sheet)
   double k_mf = -1.0;       ///< binding stiffness (mN/mm); negative: default 1e4 mu0 H
-  /// GOH dispersion κ of every family. The particle lattice models κ = 0 only: build_scene()
-  /// refuses other values (the continuum references read it).
+  /// With the default k_mf: the largest binding distance a quasi-static load step may end with,
+  /// as a fraction of the lattice edge l0 / 2^r. A converged step beyond it raises k_mf in
+  /// proportion and is solved again (docs/dpd-engine.md "Binding slip"); <= 0: k_mf stays fixed.
+  double binding_slip_target = 0.01;
+  /// GOH dispersion κ of every family (κ > 0: DispersedFibreSprings).
   double kappa = 0.0;
   /// Tube only: where the first and last fibre rows go when whole diamond rows do not fit the
   /// tube length. on_end_planes: moved axially onto the end planes (the end groups hold fibre

@@ -35,6 +35,10 @@ struct ModelResult {
   /// DPD: largest fibre-matrix binding slip over the run (mm; 0 without fibres), and its ratio to
   /// the lattice edge l0 / 2^refinement.
   double binding_slip = 0.0, binding_slip_ratio = 0.0;
+  /// DPD: the binding stiffness k_mf at the end of the run (mN/mm), and the load steps solved
+  /// again with a stiffer binding (dpd::DpdRun::binding_stiffness, n_binding_raises).
+  double binding_stiffness = 0.0;
+  int binding_raises = 0;
   /// A result that is suspect although the run converged (empty: none), e.g. the binding slip.
   std::string warning;
   /// run_cases(): the result is that of this (earlier) case, whose inputs were equal; the

@@ -41,6 +41,10 @@ class FibreMatrixBinding : public ForceTerm {
 
   /// Largest binding distance |d_j| at x (mm), a slip diagnostic.
   double max_distance(const Positions& x) const;
+  /// The binding stiffness k_mf (mN/mm).
+  double stiffness() const { return k_; }
+  /// Sets k_mf (> 0): a quasi-static run stiffens a binding that lets the fibres slide.
+  void set_stiffness(double k_mf);
 
  private:
   double energy_range(const Positions& x, std::size_t b0, std::size_t b1) const;
