@@ -1,4 +1,5 @@
 #include <mesowall/dpd/run.h>
+#include <mesowall/dpd/threads.h>
 
 #include <mesowall/dpd/io/vtk.h>
 #include <mesowall/dpd/observables/observables.h>
@@ -659,7 +660,10 @@ DpdRun run_quasi_static(const SceneConfig& config, const RunOptions& options) {
 }
 
 DpdRun run_quasi_static(Scene& scene, const RunOptions& options) {
-  return QuasiStaticRun(scene, options).run();
+  DpdRun run;
+  run_with_threads(scene.config.solver.n_threads,
+                   [&] { run = QuasiStaticRun(scene, options).run(); });
+  return run;
 }
 
 } // namespace mesowall::dpd

@@ -2,6 +2,7 @@
 
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <cstdlib>
@@ -53,6 +54,15 @@ int threads() {
   }
   return static_cast<int>(
       tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
+}
+
+void run_with_threads(int n, const std::function<void()>& body) {
+  if (n <= 0) {
+    body();
+    return;
+  }
+  tbb::task_arena arena(n);
+  arena.execute(body);
 }
 
 void parallel_for_each(std::size_t n, const std::function<void(std::size_t)>& body) {

@@ -207,5 +207,29 @@ TEST(ThreadedStep, SetThreadsKeepsResults) {
   EXPECT_GE(threads(), 1);
 }
 
+/// run_with_threads (SolverConfig::n_threads, the case entry `dpd/threads`) bounds the passes
+/// inside it and leaves results unchanged.
+TEST(ThreadedStep, RunWithThreadsBoundsTheArenaAndKeepsResults) {
+  Scene s = loaded_scene(false, Model::neo_hookean);
+  int seen = 0;
+  Positions f1, f2;
+  run_with_threads(1, [&] {
+    seen = tbb::this_task_arena::max_concurrency();
+    s.compute_forces();
+    f1 = s.particles.f;
+  });
+  EXPECT_EQ(seen, 1);
+  run_with_threads(2, [&] {
+    seen = tbb::this_task_arena::max_concurrency();
+    s.compute_forces();
+    f2 = s.particles.f;
+  });
+  EXPECT_EQ(seen, 2);
+  EXPECT_TRUE(same_bits(f1, f2));
+  bool ran = false;
+  run_with_threads(0, [&] { ran = true; });
+  EXPECT_TRUE(ran);
+}
+
 } // namespace
 } // namespace mesowall::dpd

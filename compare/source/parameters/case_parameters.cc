@@ -143,7 +143,9 @@ void entries_of(Entries& e, dpd::SolverConfig& s) {
   e.quantity("force tolerance", s.force_tolerance, QuantityPattern(Dim::none, 0, 1, false), "1e-8",
              "relative force residual max|f_i| / max|applied f_i|");
   e.integer("max iterations", s.max_iterations, 1, max_int, "20000", "per load step");
-  e.integer("threads", s.n_threads, 1, 64, "1", "threads of the DPD run");
+  e.integer("threads", s.n_threads, 0, 64, "0",
+            "threads of the DPD run's force, energy and Hessian passes (0: the program's "
+            "default, MESOWALL_THREADS or every core); the results do not depend on it");
   e.integer("stagnation steps", s.stagnation_steps, 0, 1000, "2",
             "newton: short steps in a row before the stagnation shift (0: never)");
   e.quantity("time step", s.time_step, QuantityPattern(Dim::none, 0, inf, false, "default"), 0.0,

@@ -99,7 +99,9 @@ struct SolverConfig {
   double temperature_kBT = 0.0;   ///< DPD random-force energy (mJ); 0: off
   double time_step = 0.0;         ///< s; <= 0: chosen from the stiffest active term
   std::uint64_t seed = 1;         ///< random streams
-  int n_threads = 1;
+  /// Threads of the run's parallel passes (run_with_threads); <= 0: the process-wide default
+  /// (set_threads: MESOWALL_THREADS or every core). The results do not depend on it.
+  int n_threads = 0;
   bool verbose = false; ///< progress lines on stderr
   /// Newton: short steps in a row before the stagnation shift (EquilibriumOptions); 0: never.
   int stagnation_steps = 2;

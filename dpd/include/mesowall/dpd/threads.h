@@ -18,6 +18,11 @@ void set_threads(int n);
 /// The current limit set by set_threads() (or its default), >= 1.
 int threads();
 
+/// Runs body with the engine's parallel passes on at most n threads (a tbb::task_arena of n
+/// threads; SolverConfig::n_threads, the case entry `dpd/threads`); n <= 0: body() as it is,
+/// under the process-wide limit of set_threads(). The results do not depend on n.
+void run_with_threads(int n, const std::function<void()>& body);
+
 /// Runs body(i) for i in [0, n), in parallel on up to threads() threads; each index is one task,
 /// so body must only write data that no other index writes. n <= 1 runs inline.
 void parallel_for_each(std::size_t n, const std::function<void(std::size_t)>& body);
