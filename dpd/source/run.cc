@@ -172,7 +172,11 @@ class QuasiStaticRun {
       , verbose_(options.verbose || scene.config.solver.verbose)
       , tube_(is_tube(scene))
       , solver_(make_equilibrium_solver(scene.config.solver))
-      , apply_(make_load_applier(scene)) {}
+      , apply_(make_load_applier(scene)) {
+    if (options.linear_strategy)
+      if (auto* newton = dynamic_cast<NewtonSolver*>(solver_.get()))
+        newton->set_linear_strategy(options.linear_strategy);
+  }
 
   DpdRun run() {
     const auto t0 = std::chrono::steady_clock::now();

@@ -7,10 +7,13 @@
 #include <mesowall/dpd/solvers/constraints.h>
 #include <mesowall/dpd/solvers/load_stepping.h>
 
+#include <memory>
 #include <string>
 #include <vector>
 
 namespace mesowall::dpd {
+
+class LinearStrategy;
 
 /// Options of run_quasi_static beyond the SceneConfig.
 struct RunOptions {
@@ -31,6 +34,9 @@ struct RunOptions {
   /// x_k. It is used only if its relative force residual under the new loads is below that of x_k;
   /// a step that fails from it is redone from x_k. The converged states satisfy the same tolerance.
   bool predictor = true;
+  /// Newton's linear strategy in place of the one config.solver.linear_solver names (a
+  /// preconditioner from a library dpd does not link: bench/study_newton_linear); null: that one.
+  std::shared_ptr<LinearStrategy> linear_strategy;
 };
 
 /// Result of a quasi-static run.
