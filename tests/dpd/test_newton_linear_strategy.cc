@@ -52,8 +52,7 @@ TEST(LinearStrategy, DirectSolvesSymmetricAndNonSymmetricSystemsLikeADenseSolve)
     dofs[i] = i;
   // Every factorization the direct strategy can hold; an inexact one (cholmod: the symmetric
   // part) is a GMRES preconditioner, so its direction meets the tolerance, not the last bit.
-  for (const auto kind : {SolverConfig::LinearSolver::umfpack,
-                          SolverConfig::LinearSolver::eigen_lu,
+  for (const auto kind : {SolverConfig::LinearSolver::umfpack, SolverConfig::LinearSolver::eigen_lu,
                           SolverConfig::LinearSolver::cholmod}) {
     auto strategy = make_direct_linear_strategy(kind);
     for (const double b : {-1.0, -0.4}) { // symmetric, then not
@@ -130,6 +129,30 @@ TEST(LinearStrategy, APluggedStrategySolvesEveryNewtonSystemWithTheSameResult) {
   EXPECT_GE(counting->n_systems, rb.iterations);
   EXPECT_GT(counting->n_nonsymmetric, 0);
   EXPECT_EQ((a.particles.x - b.particles.x).cwiseAbs().maxCoeff(), 0.0);
+}
+
+TEST(LinearStrategy, AStrategyInTheRunOptionsSolvesEveryNewtonSystemOfTheRun) {
+  // A quasi-static run handed a strategy through RunOptions (the study's AMG is plugged in this
+  // way): every Newton system of the run goes to it, and the run is the one of the default
+  // strategy to the bit.
+  SceneConfig c = test::two_fibre_scene("tube", test::table1_tube_geometry(), 0.0,
+                                        MatrixConfig::Model::neo_hookean);
+  c.load_path = test::pressure_ramp(2, 1.0);
+  const DpdRun plain = run_quasi_static(c);
+  RunOptions options;
+  auto counting = std::make_shared<CountingStrategy>();
+  options.linear_strategy = counting;
+  const DpdRun plugged = run_quasi_static(c, options);
+  ASSERT_TRUE(plain.completed);
+  ASSERT_TRUE(plugged.completed);
+  EXPECT_EQ(plain.iterations_per_step, plugged.iterations_per_step);
+  int iterations = 0;
+  for (int i : plugged.iterations_per_step)
+    iterations += i;
+  EXPECT_GE(counting->n_systems, iterations);
+  EXPECT_GT(counting->n_nonsymmetric, 0);
+  for (const char* q : {"lambda_theta", "lambda_z"})
+    EXPECT_EQ(plain.table.column(q), plugged.table.column(q)) << q;
 }
 
 } // namespace
