@@ -1137,13 +1137,19 @@ int scene_memory(int level) {
 }
 
 /// Candidates on the real Newton systems of a sweep, written by `sweep` with $STUDY_DUMP=prefix
-/// (prefixN_K.mtx, prefixN_b.mtx, prefixN_dofs.txt).
+/// (prefixN_K.mtx, prefixN_b.mtx, prefixN_dofs.txt), with $STUDY_SHIFT as in loaded_tangent().
 int from_files(const std::vector<std::string>& bases, const std::vector<std::string>& names) {
   for (const auto& base : bases) {
     System s;
     Eigen::loadMarket(s.K, base + "_K.mtx");
     s.K.makeCompressed();
     Eigen::loadMarketVector(s.b, base + "_b.mtx");
+    if (const double mu = std::stod(env_or("STUDY_SHIFT", "0")); mu > 0.0) { // as Newton's
+      SpMat shift(s.K.rows(), s.K.cols());
+      shift.setIdentity();
+      s.K += (mu * s.K.diagonal().cwiseAbs().maxCoeff()) * shift;
+      s.K.makeCompressed();
+    }
     std::ifstream in(base + "_dofs.txt");
     for (int k; in >> k;)
       s.dof_of_free.push_back(k);
