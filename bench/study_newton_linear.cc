@@ -1064,8 +1064,15 @@ Result run_forked(const std::string& name, const System& sys, long* extra_kb) {
   waitpid(pid, &status, 0);
   Result r;
   std::istringstream in(line);
-  in >> r.analyze_s >> r.factor_s >> r.solve_s >> r.residual >> r.factor_entries >> r.ok >>
-      *extra_kb;
+  // Numbers as words read by strtod (which takes "nan"; operator>> stops there).
+  std::string w[7];
+  for (auto& word : w)
+    in >> word;
+  double* fields[] = {&r.analyze_s, &r.factor_s, &r.solve_s, &r.residual, &r.factor_entries};
+  for (int k = 0; k < 5; ++k)
+    *fields[k] = std::strtod(w[k].c_str(), nullptr);
+  r.ok = w[5] == "1";
+  *extra_kb = std::strtol(w[6].c_str(), nullptr, 10);
   std::getline(in, r.note);
   if (line.empty())
     r.note = " (child died)";
