@@ -188,7 +188,7 @@ class QuasiStaticRun {
     for (std::size_t k = 0; k < path.size(); ++k) {
       Step step = begin_step(k);
       try {
-        solve(step);
+        solve_or_stiffen(step);
         control_middle_section(step);
         stiffen_binding(step);
       } catch (const DivergenceError& e) {
@@ -400,8 +400,7 @@ class QuasiStaticRun {
   /// slip, and the result its warning.
   void stiffen_binding(Step& s) {
     const FibreConfig& f = config_.fibres;
-    if (!binding_ || !(f.k_mf < 0.0) || !(f.binding_slip_target > 0.0) ||
-        solver_->name() != "newton")
+    if (!binding_adapts())
       return;
     if (k_default_ <= 0.0)
       k_default_ = binding_->stiffness();
@@ -447,6 +446,48 @@ class QuasiStaticRun {
       if (verbose_)
         std::cerr << "  load step " << s.k << ": binding distance " << slip << " mm > " << target
                   << " mm; k_mf " << k0 << " -> " << k1 << " mN/mm, step solved again\n";
+    }
+  }
+
+  /// True where the run may raise the default binding (stiffen_binding).
+  bool binding_adapts() const {
+    return binding_ && config_.fibres.k_mf < 0.0 && config_.fibres.binding_slip_target > 0.0 &&
+           solver_->name() == "newton";
+  }
+
+  /// solve(), and where it fails with a binding that adapts: the step again from its start with
+  /// k_mf ten times higher (twice at most, within 1e4x the default). A soft binding lets the
+  /// fibres slide far within a step that takes them to their stiff range, which can stop Newton
+  /// before the step converges and the slip can be measured.
+  void solve_or_stiffen(Step& s) {
+    if (!binding_adapts()) {
+      solve(s);
+      return;
+    }
+    if (k_default_ <= 0.0)
+      k_default_ = binding_->stiffness();
+    const Positions x_start = scene_.particles.x;
+    for (int retry = 0;; ++retry) {
+      try {
+        solve(s);
+        return;
+      } catch (const DivergenceError& e) {
+        const double k0 = binding_->stiffness(), k1 = 10.0 * k0;
+        if (retry >= 2 || k1 > 1e4 * k_default_)
+          throw;
+        if (verbose_)
+          std::cerr << "  load step " << s.k << ": failed (" << e.what() << "); k_mf " << k0
+                    << " -> " << k1 << " mN/mm, step solved again from its start\n";
+        binding_->set_stiffness(k1);
+        ++run_.n_binding_raises;
+        Constraints c;
+        c.resize(scene_.particles.size());
+        scene_.particles.x = x_start;
+        scene_.particles.v.setZero();
+        apply_(scene_, previous_, previous_, c);
+        scene_.update_state();
+        scene_.compute_forces();
+      }
     }
   }
 
