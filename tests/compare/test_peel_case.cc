@@ -84,11 +84,11 @@ TEST(PeelCaseFiles, TissueInterfacesAreDerivedFromDissectionEnergyAndRadialStren
     double G, cv_k, cv_l, alpha, force, force_sd;
   };
   const double pooled = (5 * 51.0 + 7 * 76.0) / 12;
-  for (const Expect& e : {Expect{"peel_tissue_circ.prm", 51.0, 0.1121, 0.0178, 30.0, 22.9, 2.9},
-                          Expect{"peel_tissue_axial.prm", 76.0, 0.0, 0.2056, 60.0, 34.8, 15.5},
-                          Expect{"peel_tissue_iso_circ.prm", pooled, 0.0, 0.2136, 30.0, 22.9, 2.9},
-                          Expect{"peel_tissue_iso_axial.prm", pooled, 0.0, 0.2136, 60.0, 34.8,
-                                 15.5}}) {
+  for (const Expect& e :
+       {Expect{"peel_tissue_circ.prm", 51.0, 0.1121, 0.0178, 30.0, 22.9, 2.9},
+        Expect{"peel_tissue_axial.prm", 76.0, 0.0, 0.2056, 60.0, 34.8, 15.5},
+        Expect{"peel_tissue_iso_circ.prm", pooled, 0.0, 0.2136, 30.0, 22.9, 2.9},
+        Expect{"peel_tissue_iso_axial.prm", pooled, 0.0, 0.2136, 60.0, 34.8, 15.5}}) {
     const PeelCase c = parse_peel_case_file(cases_dir() + "/tissue/" + e.file);
     const mesowall::continuum::BondPopulation b =
         mesowall::continuum::bonds_from_interface(e.G, 140.1, e.cv_k, e.cv_l, 0.0347);
@@ -97,6 +97,9 @@ TEST(PeelCaseFiles, TissueInterfacesAreDerivedFromDissectionEnergyAndRadialStren
     EXPECT_NEAR(c.config.k_mm_sd, b.k_sd, 1e-3 * b.k_mean) << e.file;
     EXPECT_NEAR(c.config.l_crit_sd, b.l_crit_sd, 1e-3 * b.l_crit_mean) << e.file;
     EXPECT_DOUBLE_EQ(c.config.fibres.alpha_deg, e.alpha) << e.file;
+    // the binding of the tube and sheet default, 1e4 mu0 h (h = H/2 = 0.25 mm): at table 4's
+    // 0.1 N/m the fibres slide and the arms stretch ~4.5-fold (docs/peel.md)
+    EXPECT_NEAR(c.config.fibres.k_mf, 1e4 * 7.64 * 0.25, 1e-9) << e.file;
     EXPECT_EQ(c.config.seeds.size(), 5u);
     EXPECT_DOUBLE_EQ(c.experiment.force, e.force) << e.file;
     EXPECT_DOUBLE_EQ(c.experiment.force_sd, e.force_sd) << e.file;
@@ -184,8 +187,8 @@ TEST(PeelCaseFiles, SmallCaseRunsEndToEnd) {
 // the last seed's value was reported).
 TEST(PeelCaseFiles, ReportUsesTheEnsembleMeanNotTheLastSeed) {
   // one folder per process: builds that run their tests side by side do not share it
-  const fs::path out = fs::temp_directory_path() /
-                       ("mesowall_test_peel_report_" + std::to_string(::getpid()));
+  const fs::path out =
+      fs::temp_directory_path() / ("mesowall_test_peel_report_" + std::to_string(::getpid()));
   fs::remove_all(out);
   std::vector<PeelCase> cases;
   // ensemble means 0.7 (30 deg) > 0.6 (60 deg); the last seeds say the opposite (0.1 < 0.9)
