@@ -301,8 +301,8 @@ TEST(CaseParser, FibreDispersionReachesEveryModel) {
 }
 
 TEST(CaseRefusals, EdgeForceSharesOnlyOnSheets) {
-  const auto e = expect_error(
-      with(kMinimalTube, "  set max load = 20 kPa", "  set max load = 20 kPa\n  set y edge force share = 0.5"));
+  const auto e = expect_error(with(kMinimalTube, "  set max load = 20 kPa",
+                                   "  set max load = 20 kPa\n  set y edge force share = 0.5"));
   expect_message(e, 12, "loading/y edge force share", "0.5");
   EXPECT_NE(std::string(e.what()).find("edge_force protocol"), std::string::npos) << e.what();
 }
