@@ -279,6 +279,8 @@ class QuasiStaticRun {
     }
     has_edges_ = scene_.find_term("edge_forces") != nullptr;
     binding_ = dynamic_cast<FibreMatrixBinding*>(scene_.find_term("fibre_matrix_binding"));
+    if (binding_)
+      k_default_ = binding_->stiffness();
     force_tol_scale_ = std::max(scene_.force_unit, 1e-12);
   }
 
@@ -318,13 +320,7 @@ class QuasiStaticRun {
       if (verbose_)
         std::cerr << "  load step " << k << ": failed from the predicted state (" << e.what()
                   << "), redone from the last converged state\n";
-      Constraints c;
-      c.resize(scene_.particles.size());
-      scene_.particles.x = x_last_;
-      scene_.particles.v.setZero();
-      apply_(scene_, previous_, previous_, c);
-      scene_.update_state();
-      scene_.compute_forces();
+      restore_state(x_last_, previous_);
       s.out = solve_load_step(scene_, *solver_, apply_, previous_, s.applied, k, options_.max_cuts,
                               verbose_);
     }
@@ -399,13 +395,10 @@ class QuasiStaticRun {
   /// the same loads. A solve that fails restores the last stiffness and state: the step keeps its
   /// slip, and the result its warning.
   void stiffen_binding(Step& s) {
-    const FibreConfig& f = config_.fibres;
     if (!binding_adapts())
       return;
-    if (k_default_ <= 0.0)
-      k_default_ = binding_->stiffness();
     const double edge = config_.geometry.l0 / std::ldexp(1.0, config_.geometry.refinement);
-    const double target = f.binding_slip_target * edge;
+    const double target = config_.fibres.binding_slip_target * edge;
     for (int raise = 0; raise < 8; ++raise) {
       const double slip = binding_->max_distance(scene_.particles.x);
       const double k0 = binding_->stiffness();
@@ -433,13 +426,7 @@ class QuasiStaticRun {
                     << e.what() << "); kept " << k0 << " mN/mm\n";
         binding_->set_stiffness(k0);
         s.n_match = n_match;
-        Constraints c;
-        c.resize(scene_.particles.size());
-        scene_.particles.x = x_keep;
-        scene_.particles.v.setZero();
-        apply_(scene_, s.applied, s.applied, c);
-        scene_.update_state();
-        scene_.compute_forces();
+        restore_state(x_keep, s.applied);
         return;
       }
       ++run_.n_binding_raises;
@@ -447,6 +434,18 @@ class QuasiStaticRun {
         std::cerr << "  load step " << s.k << ": binding distance " << slip << " mm > " << target
                   << " mm; k_mf " << k0 << " -> " << k1 << " mN/mm, step solved again\n";
     }
+  }
+
+  /// Puts the scene back into the state x under the loads `load` (positions, zero velocities,
+  /// the terms' coefficients and forces), as a failed solve leaves it to be tried again.
+  void restore_state(const Positions& x, const LoadStep& load) {
+    Constraints c;
+    c.resize(scene_.particles.size());
+    scene_.particles.x = x;
+    scene_.particles.v.setZero();
+    apply_(scene_, load, load, c);
+    scene_.update_state();
+    scene_.compute_forces();
   }
 
   /// True where the run may raise the default binding (stiffen_binding).
@@ -464,8 +463,6 @@ class QuasiStaticRun {
       solve(s);
       return;
     }
-    if (k_default_ <= 0.0)
-      k_default_ = binding_->stiffness();
     const Positions x_start = scene_.particles.x;
     for (int retry = 0;; ++retry) {
       try {
@@ -480,13 +477,7 @@ class QuasiStaticRun {
                     << " -> " << k1 << " mN/mm, step solved again from its start\n";
         binding_->set_stiffness(k1);
         ++run_.n_binding_raises;
-        Constraints c;
-        c.resize(scene_.particles.size());
-        scene_.particles.x = x_start;
-        scene_.particles.v.setZero();
-        apply_(scene_, previous_, previous_, c);
-        scene_.update_state();
-        scene_.compute_forces();
+        restore_state(x_start, previous_);
       }
     }
   }

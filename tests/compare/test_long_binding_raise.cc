@@ -16,39 +16,7 @@ using namespace mesowall::compare;
 using namespace mesowall::compare::verify;
 
 TEST(VerifyDpdBindingLong, StiffSheetConvergesAtFourTimesTheParticlesWithTheRaisedBinding) {
-  const Case c = parse_case_string(R"(
-set name = sweep_0006_r1
-set models = dpd, cauchy_born
-subsection geometry
-  set kind = sheet
-  set length = 10 mm
-  set width = 10 mm
-  set thickness = 0.203205 mm
-end
-subsection material
-  set mu0 = 7.97904 kPa
-  set alpha = 46.7089 deg
-  subsection diagonal fibres
-    set k1 = 5867.23 kPa
-    set k2 = 303.482
-  end
-end
-subsection dpd
-  set matrix model = wlc_pow
-  set l0 = 0.5 mm
-  set refinement = 1
-end
-subsection loading
-  set protocol = edge_force
-  set max load = 620462 mN
-  set steps = 5
-  set y edge force share = 0.5
-end
-subsection comparison
-  set reference = cauchy_born
-end
-)",
-                                   "sweep_0006_r1.prm");
+  const Case c = parse_case_string(stiff_sweep_sheet(1), "sweep_0006_r1.prm");
   const ModelResult dpd = run_model(c, Model::dpd);
   const ModelResult ref = run_model(c, Model::cauchy_born);
   ASSERT_TRUE(dpd.ok()) << dpd.message;

@@ -160,40 +160,9 @@ TEST(VerifyDpdSheetUntuned, UnequalEdgeForceSharesWithinOnePercent) {
 // within 0.1 % in lambda_x and 4 % in lambda_y (the rest is the lattice's: at 4x with a stiff
 // binding it is 0.27 %). The untuned four-fibre sheet above (0.05 % off) slides by 0.7 % of the
 // edge: neither raised nor flagged.
-const std::string stiff_sheet = R"(
-set name = sweep_0006
-set models = dpd, cauchy_born
-subsection geometry
-  set kind = sheet
-  set length = 10 mm
-  set width = 10 mm
-  set thickness = 0.203205 mm
-end
-subsection material
-  set mu0 = 7.97904 kPa
-  set alpha = 46.7089 deg
-  subsection diagonal fibres
-    set k1 = 5867.23 kPa
-    set k2 = 303.482
-  end
-end
-subsection loading
-  set protocol = edge_force
-  set max load = 620462 mN
-  set steps = 5
-  set y edge force share = 0.5
-end
-subsection comparison
-  set reference = cauchy_born
-end
-subsection dpd
-  set matrix model = wlc_pow
-  set l0 = 0.5 mm
-)";
-
 TEST(VerifyDpdSheetUntuned, BindingSlipIsReportedWhereTheFibresDoNotFollowTheMatrix) {
   const Case stiff =
-      parse_case_string(stiff_sheet + "  set binding slip target = 0\nend\n", "fixed.prm");
+      parse_case_string(stiff_sweep_sheet(0, "  set binding slip target = 0\n"), "fixed.prm");
   const ModelResult bad = run_model(stiff, Model::dpd);
   ASSERT_TRUE(bad.ok()) << bad.message;
   EXPECT_GT(bad.binding_slip_ratio, 1.0);
@@ -208,7 +177,7 @@ TEST(VerifyDpdSheetUntuned, BindingSlipIsReportedWhereTheFibresDoNotFollowTheMat
 }
 
 TEST(VerifyDpdSheetUntuned, TheDefaultBindingStiffensUntilTheFibresFollowTheMatrix) {
-  const Case c = parse_case_string(stiff_sheet + "end\n", "default.prm");
+  const Case c = parse_case_string(stiff_sweep_sheet(0), "default.prm");
   const ModelResult dpd = run_model(c, Model::dpd);
   const ModelResult ref = run_model(c, Model::cauchy_born);
   ASSERT_TRUE(dpd.ok()) << dpd.message;

@@ -74,6 +74,43 @@ inline void report(const std::string& name, const std::string& ref, const ModelR
   std::cout << std::endl;
 }
 
+/// The stiff sweep sheet 0006 (wlc_pow, k1 = 735 mu0, k2 = 303, 620 N at 1:0.5, at its fibre
+/// limit) with DPD and its Cauchy-Born membrane, at DPD refinement `refinement`; `dpd_entries`
+/// are further lines of subsection dpd.
+inline std::string stiff_sweep_sheet(int refinement, const std::string& dpd_entries = "") {
+  return R"(
+set name = sweep_0006
+set models = dpd, cauchy_born
+subsection geometry
+  set kind = sheet
+  set length = 10 mm
+  set width = 10 mm
+  set thickness = 0.203205 mm
+end
+subsection material
+  set mu0 = 7.97904 kPa
+  set alpha = 46.7089 deg
+  subsection diagonal fibres
+    set k1 = 5867.23 kPa
+    set k2 = 303.482
+  end
+end
+subsection loading
+  set protocol = edge_force
+  set max load = 620462 mN
+  set steps = 5
+  set y edge force share = 0.5
+end
+subsection comparison
+  set reference = cauchy_born
+end
+subsection dpd
+  set matrix model = wlc_pow
+  set l0 = 0.5 mm
+  set refinement = )" +
+         std::to_string(refinement) + "\n" + dpd_entries + "end\n";
+}
+
 /// Max relative errors of a tube run against a reference model.
 struct Errors {
   double lambda_theta = 0.0, lambda_z = 0.0;
@@ -83,7 +120,7 @@ struct Errors {
 /// neo_hookean matrix, the lattice's own Cauchy-Born membrane for wlc_pow.
 inline Model dpd_reference(const Case& c) {
   return c.matrix.model == dpd::MatrixConfig::Model::neo_hookean ? Model::membrane
-                                                                      : Model::cauchy_born;
+                                                                 : Model::cauchy_born;
 }
 
 inline Errors tube_errors(const Case& c, Model reference) {
@@ -91,8 +128,8 @@ inline Errors tube_errors(const Case& c, Model reference) {
   Errors e;
   e.lambda_theta = max_relative(dpd.table, ref.table, "lambda_theta");
   e.lambda_z = max_relative(dpd.table, ref.table, "lambda_z");
-  report(c.name + " (refinement " + std::to_string(c.geometry.refinement) + ")", to_string(reference),
-         dpd, {{"lambda_theta", e.lambda_theta}, {"lambda_z", e.lambda_z}});
+  report(c.name + " (refinement " + std::to_string(c.geometry.refinement) + ")",
+         to_string(reference), dpd, {{"lambda_theta", e.lambda_theta}, {"lambda_z", e.lambda_z}});
   return e;
 }
 

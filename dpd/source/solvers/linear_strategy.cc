@@ -1,3 +1,4 @@
+#include <mesowall/dpd/solvers/gmres.h>
 #include <mesowall/dpd/solvers/linear_strategy.h>
 #include <mesowall/dpd/solvers/sparse_direct.h>
 
@@ -19,87 +20,20 @@ using SpMat = Eigen::SparseMatrix<double>;
 /// factorize() on a stale analysis writes out of bounds.
 struct SparsityPattern {
   std::vector<int> outer, inner;
-  template <class M> bool matches(const M& a) const {
+  template <class M>
+  bool matches(const M& a) const {
     if (outer.size() != static_cast<std::size_t>(a.outerSize() + 1) ||
         inner.size() != static_cast<std::size_t>(a.nonZeros()))
       return false;
     return std::equal(outer.begin(), outer.end(), a.outerIndexPtr()) &&
            std::equal(inner.begin(), inner.end(), a.innerIndexPtr());
   }
-  template <class M> void assign(const M& a) {
+  template <class M>
+  void assign(const M& a) {
     outer.assign(a.outerIndexPtr(), a.outerIndexPtr() + a.outerSize() + 1);
     inner.assign(a.innerIndexPtr(), a.innerIndexPtr() + a.nonZeros());
   }
 };
-
-/// Restarted GMRES(restart) with right preconditioning for A x = b: A(v, out) sets out = A v,
-/// M.solve(v) applies the preconditioner. Starts from x = M^-1 b. Returns true when the true
-/// residual |b - A x| <= tol |b| within max_it iterations (n_it: the iterations taken).
-template <class Op, class Preconditioner>
-bool gmres(const Op& A, const Preconditioner& M, const Eigen::VectorXd& b, Eigen::VectorXd& x,
-           double tol, int max_it, int restart, int* n_it) {
-  const Eigen::Index n = b.size();
-  const double bn = b.norm();
-  *n_it = 0;
-  if (bn == 0.0) {
-    x.setZero(n);
-    return true;
-  }
-  x = M.solve(b);
-  if (!x.allFinite())
-    return false;
-  Eigen::MatrixXd V(n, restart + 1), H = Eigen::MatrixXd::Zero(restart + 1, restart);
-  Eigen::VectorXd g(restart + 1), cs(restart), sn(restart), r(n), w(n);
-  for (;;) {
-    A(x, r);
-    r = b - r;
-    const double beta = r.norm();
-    if (!std::isfinite(beta))
-      return false;
-    if (beta <= tol * bn)
-      return true;
-    if (*n_it >= max_it)
-      return false;
-    V.col(0) = r / beta;
-    g.setZero();
-    g(0) = beta;
-    H.setZero();
-    int k = 0;
-    while (k < restart && *n_it < max_it) {
-      A(M.solve(V.col(k)), w);
-      for (int j = 0; j <= k; ++j) { // modified Gram-Schmidt
-        H(j, k) = V.col(j).dot(w);
-        w -= H(j, k) * V.col(j);
-      }
-      const double h_next = w.norm();
-      if (!std::isfinite(h_next))
-        return false;
-      for (int j = 0; j < k; ++j) { // previous Givens rotations
-        const double a = H(j, k), c = H(j + 1, k);
-        H(j, k) = cs(j) * a + sn(j) * c;
-        H(j + 1, k) = -sn(j) * a + cs(j) * c;
-      }
-      const double d = std::hypot(H(k, k), h_next);
-      if (d == 0.0)
-        return false;
-      cs(k) = H(k, k) / d;
-      sn(k) = h_next / d;
-      H(k, k) = d;
-      g(k + 1) = -sn(k) * g(k);
-      g(k) = cs(k) * g(k);
-      ++k;
-      ++*n_it;
-      if (h_next == 0.0 || std::abs(g(k)) <= tol * bn)
-        break;
-      V.col(k) = w / h_next;
-    }
-    const Eigen::VectorXd y =
-        H.topLeftCorner(k, k).triangularView<Eigen::Upper>().solve(g.head(k));
-    x += M.solve(V.leftCols(k) * y);
-    if (!x.allFinite())
-      return false;
-  }
-}
 
 /// A direction is usable when finite and, unless the system allows an indefinite tangent, a
 /// descent direction.
@@ -168,9 +102,9 @@ class DirectLinearStrategy : public LinearStrategy {
   bool gmres_with_current(const LinearSystem& s, int max_it, Eigen::VectorXd& dx,
                           LinearStats& stats) {
     int n_it = 0;
-    const bool ok = gmres(s.apply_tangent, *current_, *s.rhs, dx, s.tolerance, max_it, max_it,
-                          &n_it) &&
-                    (s.allow_indefinite || dx.dot(*s.rhs) > 0.0);
+    const bool ok =
+        gmres(s.apply_tangent, *current_, *s.rhs, dx, s.tolerance, max_it, max_it, &n_it) &&
+        (s.allow_indefinite || dx.dot(*s.rhs) > 0.0);
     stats.n_iterations += n_it;
     if (n_it > 12)
       stale_ = true;
@@ -224,8 +158,8 @@ class DirectLinearStrategy : public LinearStrategy {
   /// backed by an exact LU where GMRES fails with it.
   std::unique_ptr<SparseFactorization> kept_;
   std::unique_ptr<SparseFactorization> exact_lu_; // created on first need
-  SparseFactorization* current_ = nullptr;       // the one GMRES is preconditioned with
-  SparsityPattern kept_pattern_, exact_pattern_; // of the last analyze() of each
+  SparseFactorization* current_ = nullptr;        // the one GMRES is preconditioned with
+  SparsityPattern kept_pattern_, exact_pattern_;  // of the last analyze() of each
   bool kept_analyzed_ = false, exact_analyzed_ = false;
   bool valid_ = false; // current_ is a successful factorization for the DOFs dofs_
   bool stale_ = false; // GMRES needed many iterations with it: refactor at the next use
